@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.16)
+project(pmorph VERSION 0.1.0 DESCRIPTION "Point Morphology and TLDI collision for CGAL point sets" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PMORPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PMORPH_BUILD_EXAMPLES "Build the examples (run as tests)" ON)
+option(PMORPH_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(PMORPH_WERROR "Treat warnings in project code as errors" OFF)
+option(PMORPH_SANITIZE "Sanitizers for project code: address;undefined or thread" "")
+
+# CGAL templates compile slowly: reuse objects across clean builds when ccache is there.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+find_package(CGAL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(CGAL_Eigen3_support)
+find_package(TBB REQUIRED)
+include(CGAL_TBB_support)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+
+include(cmake/pmorph_warnings.cmake)
+
+# The library: public headers plus a compiled part (I/O, PNG, the double-precision engines),
+# so that users and our own tests do not re-instantiate the heavy CGAL code in every unit.
+file(GLOB_RECURSE PMORPH_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/*.cpp)
+add_library(pmorph STATIC ${PMORPH_LIB_SOURCES})
+add_library(pmorph::pmorph ALIAS pmorph)
+target_include_directories(pmorph PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(pmorph PUBLIC CGAL::CGAL CGAL::Eigen3_support CGAL::TBB_support
+                             PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+target_compile_definitions(pmorph PUBLIC PMORPH_VERSION_STRING="${PROJECT_VERSION}")
+set_target_properties(pmorph PROPERTIES POSITION_INDEPENDENT_CODE ON)
+pmorph_project_warnings(pmorph)
+
+add_subdirectory(src/cli)
+
+# CGAL's configuration turns BUILD_TESTING off, so our own options decide.
+enable_testing()
+if(PMORPH_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
+if(PMORPH_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(PMORPH_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()
+
+include(cmake/pmorph_install.cmake)

@@ -1,0 +1,11 @@
+# Warnings (and optionally sanitizers) for project targets only: CGAL/Eigen/TBB come in as system headers.
+function(pmorph_project_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(PMORPH_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(PMORPH_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${PMORPH_SANITIZE} -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=${PMORPH_SANITIZE})
+  endif()
+endfunction()

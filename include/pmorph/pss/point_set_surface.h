@@ -1,0 +1,81 @@
+// pmorph: the PointSetSurface concept's common interface (see doc/concepts/PointSetSurface.md).
+#ifndef PMORPH_PSS_POINT_SET_SURFACE_H
+#define PMORPH_PSS_POINT_SET_SURFACE_H
+
+#include <pmorph/point_cloud.h>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pmorph {
+
+/// How a projection onto a surface ended.
+enum class Projection_status {
+  converged,      ///< reached the stationary set within the tolerance
+  too_far,        ///< no sample within the kernel support: the surface is undefined there
+  not_converged,  ///< the iteration budget ran out (the last iterate is returned)
+};
+
+/// Result of projecting one point.
+struct Surface_projection {
+  Vector3 point = Vector3::Zero();
+  Vector3 normal = Vector3::Zero();  ///< unit, outward
+  Projection_status status = Projection_status::too_far;
+  int iterations = 0;
+};
+
+/// The four point set surface models of the paper's Sec. 2.1.
+enum class Surface_kind { spss, apss, rimls, imls };
+/// "spss", "apss", "rimls", "imls".
+std::string to_string(Surface_kind kind);
+/// Parses a model name; throws Parameter_error naming `parameter` otherwise.
+Surface_kind surface_kind_from_string(const std::string& name, const std::string& parameter = "surface");
+
+/// Parameters shared by every model.
+struct Pss_parameters {
+  /// Kernel support sigma (absolute length). When `per_point_radii` is set it multiplies the per-point
+  /// radii instead (the radius of sample i is knn_factor x distance to its k-th neighbour).
+  double scale = 0;
+  bool per_point_radii = false;
+  int radius_neighbors = 16;  ///< k for the per-point radii
+  int max_iterations = 16;    ///< projection iterations
+  /// Stop when a step is below tolerance x local spacing (mean distance to the neighbours).
+  double tolerance = 1e-7;
+  double apss_beta = 1.0;     ///< APSS spherical parameter: 0 plane-like, 1 full sphere
+  double rimls_sigma_n = 0.8; ///< RiMLS normal residual
+  double rimls_sigma_r = 0.0; ///< RiMLS spatial residual (0: derived from the scale as sigma_r = 0.5)
+};
+
+/// Common interface of the PointSetSurface models (SPSS, APSS, RiMLS, IMLS). Every query is const and safe
+/// to call from several threads at once. Fits are made in a frame centred on the query, in double precision,
+/// so a cloud translated by 1e6 answers like at the origin.
+class Point_set_surface {
+ public:
+  virtual ~Point_set_surface() = default;
+  /// Signed implicit value: negative inside, positive outside, 0 on the surface (a distance near it).
+  virtual double value(const Vector3& x) const = 0;
+  /// Gradient of value() at x (outward).
+  virtual Vector3 gradient(const Vector3& x) const = 0;
+  /// Iterated projection onto the stationary set.
+  virtual Surface_projection project(const Vector3& x) const = 0;
+  /// value(x) < 0; false where the surface is undefined (no sample in reach).
+  virtual bool is_inside(const Vector3& x) const = 0;
+  /// True when at least one sample lies within the kernel support of x.
+  virtual bool is_defined_at(const Vector3& x) const = 0;
+  /// The samples the surface is built on.
+  virtual const Oriented_point_cloud& samples() const = 0;
+  virtual Surface_kind kind() const = 0;
+  /// The kernel support actually used at the samples (global scale, or the mean of per-point radii).
+  virtual double support() const = 0;
+};
+
+/// Builds a model of the given kind on `cloud` (which needs normals). Throws Input_error on an empty cloud
+/// or missing normals, Parameter_error on a non-positive scale.
+std::unique_ptr<Point_set_surface> make_point_set_surface(Surface_kind kind, Oriented_point_cloud cloud,
+                                                          const Pss_parameters& parameters);
+
+}  // namespace pmorph
+
+#endif  // PMORPH_PSS_POINT_SET_SURFACE_H

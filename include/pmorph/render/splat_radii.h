@@ -1,0 +1,22 @@
+// pmorph: per-point splat radii from the local sampling density (k nearest neighbours).
+#ifndef PMORPH_RENDER_SPLAT_RADII_H
+#define PMORPH_RENDER_SPLAT_RADII_H
+
+#include <pmorph/point_cloud.h>
+
+#include <vector>
+
+namespace pmorph {
+
+/// \ingroup PkgPmorphRef
+/// The radius of each point's ball in the spherical cover of the TLDI paper (Sec. 4.1 and 7):
+/// `scale` times the distance to its k-th nearest neighbour (the point itself excluded); the paper uses
+/// k = 7 and scale = 0.65. A point whose k neighbours all coincide with it (duplicates) would get radius 0
+/// and vanish from the cover: it gets the mean of the positive radii instead. Clouds with k or fewer
+/// points throw Input_error. Parallel over the points (TBB when `parallel`), deterministic.
+std::vector<double> knn_splat_radii(const std::vector<Vector3>& points, unsigned int k = 7, double scale = 0.65,
+                                    bool parallel = true);
+
+}  // namespace pmorph
+
+#endif  // PMORPH_RENDER_SPLAT_RADII_H

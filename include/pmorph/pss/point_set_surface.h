@@ -35,17 +35,20 @@ Surface_kind surface_kind_from_string(const std::string& name, const std::string
 
 /// Parameters shared by every model.
 struct Pss_parameters {
-  /// Kernel support sigma (absolute length). When `per_point_radii` is set it multiplies the per-point
-  /// radii instead (the radius of sample i is knn_factor x distance to its k-th neighbour).
+  /// Kernel support sigma (absolute length): the kernel (1 - d^2/sigma^2)^4 vanishes beyond sigma.
+  /// When `per_point_radii` is set it is a factor instead: the support of sample i is scale x distance to its
+  /// k-th neighbour (k = radius_neighbors). 0 picks the default: default_pss_scale(points) (about 30 samples
+  /// in reach), or default_pss_radius_factor with per-point radii (see pmorph/mean_spacing.h).
   double scale = 0;
   bool per_point_radii = false;
   int radius_neighbors = 16;  ///< k for the per-point radii
   int max_iterations = 16;    ///< projection iterations
-  /// Stop when a step is below tolerance x local spacing (mean distance to the neighbours).
+  /// Stop when a step is below tolerance x local kernel support (the global scale, or the weighted mean of
+  /// the radii of the samples in reach): it scales with the local spacing.
   double tolerance = 1e-7;
   double apss_beta = 1.0;     ///< APSS spherical parameter: 0 plane-like, 1 full sphere
   double rimls_sigma_n = 0.8; ///< RiMLS normal residual
-  double rimls_sigma_r = 0.0; ///< RiMLS spatial residual (0: derived from the scale as sigma_r = 0.5)
+  double rimls_sigma_r = 0.0; ///< RiMLS spatial residual, relative to the local support (0: 0.5)
 };
 
 /// Common interface of the PointSetSurface models (SPSS, APSS, RiMLS, IMLS). Every query is const and safe
@@ -55,12 +58,17 @@ class Point_set_surface {
  public:
   virtual ~Point_set_surface() = default;
   /// Signed implicit value: negative inside, positive outside, 0 on the surface (a distance near it).
+  /// Where no sample is in reach it continues as the signed distance to the nearest sample's tangent plane,
+  /// so the sign stays meaningful far from the samples.
   virtual double value(const Vector3& x) const = 0;
-  /// Gradient of value() at x (outward).
+  /// Gradient of value() at x (outward). SPSS/APSS: the unit normal of the primitive fitted at x (as Ponca
+  /// and MeshLab return); IMLS/RiMLS: the gradient of the implicit.
   virtual Vector3 gradient(const Vector3& x) const = 0;
-  /// Iterated projection onto the stationary set.
+  /// Iterated projection onto the stationary set: x <- x - d(x) g(x), refitting at the moved point, until
+  /// |d| <= tolerance x local support (converged), or max_iterations (not_converged); too_far when no
+  /// sample is within reach of x.
   virtual Surface_projection project(const Vector3& x) const = 0;
-  /// value(x) < 0; false where the surface is undefined (no sample in reach).
+  /// value(x) < 0 (far from the samples: behind the nearest sample's tangent plane).
   virtual bool is_inside(const Vector3& x) const = 0;
   /// True when at least one sample lies within the kernel support of x.
   virtual bool is_defined_at(const Vector3& x) const = 0;
@@ -71,8 +79,9 @@ class Point_set_surface {
   virtual double support() const = 0;
 };
 
-/// Builds a model of the given kind on `cloud` (which needs normals). Throws Input_error on an empty cloud
-/// or missing normals, Parameter_error on a non-positive scale.
+/// Builds a model of the given kind on `cloud` (which needs normals; they are normalised). Throws
+/// Input_error on an empty cloud, missing or zero normals, non-finite points; Parameter_error on a negative
+/// scale or other out-of-range parameter. The models are declared in pmorph/pss/{spss,apss,rimls,imls}.h.
 std::unique_ptr<Point_set_surface> make_point_set_surface(Surface_kind kind, Oriented_point_cloud cloud,
                                                           const Pss_parameters& parameters);
 

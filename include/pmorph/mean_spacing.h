@@ -1,0 +1,31 @@
+// pmorph: the mean sample spacing of a point cloud, and the default kernel scales derived from it.
+#ifndef PMORPH_MEAN_SPACING_H
+#define PMORPH_MEAN_SPACING_H
+
+#include <pmorph/point_cloud.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace pmorph {
+
+/// Mean over the points of the average distance to their k nearest neighbours (the point itself excluded),
+/// as CGAL's compute_average_spacing. Deterministic, TBB-parallel when available. Returns 0 for fewer than
+/// two points; throws Input_error on a non-finite point and Parameter_error when k == 0.
+double estimate_mean_spacing(const std::vector<Vector3>& points, std::size_t k = 6);
+inline double estimate_mean_spacing(const Oriented_point_cloud& cloud, std::size_t k = 6) {
+  return estimate_mean_spacing(cloud.points, k);
+}
+
+/// Ratio of the default global PSS support to estimate_mean_spacing(points, 6): about 30 samples in the
+/// kernel support of a surface sampling, the neighbourhood size PSS implementations usually aim at.
+constexpr double default_pss_scale_factor = 3.0;
+/// Default per-point radius factor (radius of sample i = factor x distance to its 16th neighbour).
+constexpr double default_pss_radius_factor = 1.5;
+
+/// default_pss_scale_factor x estimate_mean_spacing(points, 6).
+double default_pss_scale(const std::vector<Vector3>& points);
+
+}  // namespace pmorph
+
+#endif  // PMORPH_MEAN_SPACING_H

@@ -1,0 +1,42 @@
+// pmorph: the IMLS point set surface.
+#ifndef PMORPH_PSS_IMLS_H
+#define PMORPH_PSS_IMLS_H
+
+#include <pmorph/internal/pss_samples.h>
+#include <pmorph/pss/point_set_surface.h>
+
+namespace pmorph {
+
+/// \ingroup PkgPmorphPss
+/// \cgalModels `PointSetSurface`
+///
+/// Implicit MLS (Kolluri 2008): f(x) = sum_i w_i(x) (x - p_i).n_i / sum_i w_i(x), with pmorph's
+/// compact kernel instead of Kolluri's Gaussian (same shape, finite support). value(x) = f(x),
+/// gradient(x) its exact gradient. It is RiMLS without the robust refitting.
+///
+/// Projections iterate x <- x - value-step x direction, refitting at the moved point (see project()).
+class Imls_surface final : public Point_set_surface {
+ public:
+  /// Throws Input_error on an empty cloud, missing/zero normals or non-finite points, Parameter_error on bad
+  /// parameters. `parameters.scale == 0` picks the default support (see mean_spacing.h).
+  Imls_surface(Oriented_point_cloud cloud, const Pss_parameters& parameters);
+
+  double value(const Vector3& x) const override;
+  Vector3 gradient(const Vector3& x) const override;
+  Surface_projection project(const Vector3& x) const override;
+  bool is_inside(const Vector3& x) const override { return value(x) < 0; }
+  bool is_defined_at(const Vector3& x) const override { return samples_.is_defined_at(x); }
+  const Oriented_point_cloud& samples() const override { return samples_.cloud(); }
+  Surface_kind kind() const override { return Surface_kind::imls; }
+  double support() const override { return samples_.support(); }
+  /// The parameters actually used (defaults resolved).
+  const Pss_parameters& parameters() const { return samples_.parameters(); }
+
+ private:
+  internal::Pss_step fit(const Vector3& x) const;
+  internal::Pss_samples samples_;
+};
+
+}  // namespace pmorph
+
+#endif  // PMORPH_PSS_IMLS_H

@@ -1,0 +1,44 @@
+// pmorph: the RiMLS point set surface.
+#ifndef PMORPH_PSS_RIMLS_H
+#define PMORPH_PSS_RIMLS_H
+
+#include <pmorph/internal/pss_samples.h>
+#include <pmorph/pss/point_set_surface.h>
+
+namespace pmorph {
+
+/// \ingroup PkgPmorphPss
+/// \cgalModels `PointSetSurface`
+///
+/// Robust implicit MLS (Oeztireli, Guennebaud & Gross 2009): Kolluri's implicit refitted with
+/// robust weights, exp(-(r_i / (sigma_r h))^2) on the spatial residual r_i = (x - p_i).n_i - f(x) and
+/// exp(-(|grad f(x) - n_i| / sigma_n)^2) on the normal residual, h the local kernel support. Sharp features
+/// survive because samples across an edge get low weights. value(x) = f(x), gradient(x) its gradient
+/// (the derivative of the last refit, holding the robust weights fixed, as in the paper).
+///
+/// Projections iterate x <- x - value-step x direction, refitting at the moved point (see project()).
+class Rimls_surface final : public Point_set_surface {
+ public:
+  /// Throws Input_error on an empty cloud, missing/zero normals or non-finite points, Parameter_error on bad
+  /// parameters. `parameters.scale == 0` picks the default support (see mean_spacing.h).
+  Rimls_surface(Oriented_point_cloud cloud, const Pss_parameters& parameters);
+
+  double value(const Vector3& x) const override;
+  Vector3 gradient(const Vector3& x) const override;
+  Surface_projection project(const Vector3& x) const override;
+  bool is_inside(const Vector3& x) const override { return value(x) < 0; }
+  bool is_defined_at(const Vector3& x) const override { return samples_.is_defined_at(x); }
+  const Oriented_point_cloud& samples() const override { return samples_.cloud(); }
+  Surface_kind kind() const override { return Surface_kind::rimls; }
+  double support() const override { return samples_.support(); }
+  /// The parameters actually used (defaults resolved).
+  const Pss_parameters& parameters() const { return samples_.parameters(); }
+
+ private:
+  internal::Pss_step fit(const Vector3& x) const;
+  internal::Pss_samples samples_;
+};
+
+}  // namespace pmorph
+
+#endif  // PMORPH_PSS_RIMLS_H

@@ -1,0 +1,34 @@
+// pmorph: mean spacing estimation on the uniform grid.
+#include <pmorph/error.h>
+#include <pmorph/internal/neighbor_search.h>
+#include <pmorph/internal/parallel.h>
+#include <pmorph/mean_spacing.h>
+
+#include <cmath>
+#include <numeric>
+
+namespace pmorph {
+
+double estimate_mean_spacing(const std::vector<Vector3>& points, std::size_t k) {
+  if (k == 0) throw Parameter_error("estimate_mean_spacing: k must be positive");
+  if (points.size() < 2) return 0;
+  const internal::Neighbor_search grid(points);
+  std::vector<double> mean(points.size());
+  internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(points.size(), [&](std::size_t i) {
+    thread_local std::vector<std::size_t> indices;
+    thread_local std::vector<double> d2;
+    grid.k_nearest(points[i], k + 1, indices, d2);
+    double sum = 0;
+    // The point itself (or a duplicate of it) is the first neighbour.
+    for (std::size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(d2[j]);
+    mean[i] = sum / double(d2.size() - 1);
+  });
+  // Summed in index order: the same value whatever the thread count.
+  return std::accumulate(mean.begin(), mean.end(), 0.0) / double(points.size());
+}
+
+double default_pss_scale(const std::vector<Vector3>& points) {
+  return default_pss_scale_factor * estimate_mean_spacing(points, 6);
+}
+
+}  // namespace pmorph

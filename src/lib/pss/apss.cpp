@@ -1,0 +1,71 @@
+// pmorph: the APSS point set surface.
+#include <pmorph/pss/apss.h>
+
+#include <cmath>
+#include <utility>
+
+namespace pmorph {
+
+Apss_surface::Apss_surface(Oriented_point_cloud cloud, const Pss_parameters& parameters)
+    : samples_(std::move(cloud), parameters) {}
+
+double Apss_surface::value(const Vector3& x) const {
+  return internal::evaluate(samples_, x, [this](const Vector3& y) { return fit(y); }).value;
+}
+
+Vector3 Apss_surface::gradient(const Vector3& x) const {
+  return internal::evaluate(samples_, x, [this](const Vector3& y) { return fit(y); }).gradient;
+}
+
+Surface_projection Apss_surface::project(const Vector3& x) const {
+  return internal::iterate_projection(x, samples_.parameters(), [this](const Vector3& y) { return fit(y); });
+}
+
+internal::Pss_step Apss_surface::fit(const Vector3& x) const {
+  // Weighted moments in the frame centred on x (q = p - x), one pass over the neighbours.
+  const auto& normals = samples_.cloud().normals;
+  const bool per_point = samples_.has_per_point_radii();
+  double sw = 0, spp = 0, spn = 0, swh = 0;
+  Vector3 sp = Vector3::Zero(), sn = Vector3::Zero();
+  samples_.for_each_neighbor(x, [&](std::size_t i, const Vector3& q, const internal::Kernel_value& k) {
+    const double w = k.phi;
+    const Vector3& n = normals[i];
+    sw += w;
+    sp += w * q;
+    sn += w * n;
+    spp += w * q.squaredNorm();
+    spn += w * q.dot(n);
+    if (per_point) swh += w * samples_.radius(i);
+  });
+  internal::Pss_step s;
+  if (!(sw > 0)) return s;
+  const double inv = 1 / sw;
+  const double h = per_point ? swh * inv : samples_.support();
+  // Guennebaud & Gross 2007, Eq. 13-15 (normalised weights), with u4 scaled by the spherical parameter.
+  // The denominator is sw times the weighted positional variance: near zero for one sample or coincident
+  // samples, where the sphere is undetermined and the plane (u4 = 0) is kept.
+  const double denom = spp - inv * sp.squaredNorm();
+  double u4 = 0;
+  if (denom > 1e-12 * h * h * sw) u4 = samples_.parameters().apss_beta * 0.5 * (spn - inv * sp.dot(sn)) / denom;
+  const Vector3 u = (sn - 2 * u4 * sp) * inv;
+  const double u0 = -(u.dot(sp) + u4 * spp) * inv;
+  const double un = u.norm();
+  if (!(un > 1e-12)) return s;  // the normals cancel out: no orientation here
+  const double disc = un * un - 4 * u0 * u4;
+  // Signed distance from x (the origin of the frame) to the sphere; an imaginary sphere (disc < 0, only far
+  // from the data) falls back to the first-order distance u0/|u|.
+  const double d = disc >= 0 ? 2 * u0 / (un + std::sqrt(disc)) : u0 / un;
+  s.defined = true;
+  s.value = d;
+  s.direction = u / un;
+  s.gradient = s.direction;
+  s.distance = d;
+  // Sphere normal at the projected point y = -d g: grad = u + 2 u4 y.
+  const Vector3 g = u - 2 * u4 * d * s.direction;
+  const double gn = g.norm();
+  s.normal = gn > 0 ? Vector3(g / gn) : s.direction;
+  s.local_support = h;
+  return s;
+}
+
+}  // namespace pmorph

@@ -1,0 +1,78 @@
+// pmorph: reading oriented point clouds from PLY, XYZ/PWN and (sampled) OFF/OBJ/STL meshes.
+#ifndef PMORPH_IO_READ_POINT_CLOUD_H
+#define PMORPH_IO_READ_POINT_CLOUD_H
+
+#include <pmorph/error.h>
+#include <pmorph/internal/parallel.h>
+#include <pmorph/point_cloud.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace pmorph {
+
+/// \ingroup PkgPmorphIO
+/// Options of read_point_cloud() and read_point_set().
+struct Read_options {
+  /// Meshes (.off, .obj, .stl) are sampled at this spacing (absolute length). 0: use
+  /// `sample_spacing_fraction` times the mesh's bounding-box diagonal.
+  double sample_spacing = 0;
+  double sample_spacing_fraction = 0.005;
+  /// Missing normals are an Input_error instead of being estimated.
+  bool require_normals = false;
+  /// When normals are missing (and not required): estimate them with a jet fit on this many neighbours
+  /// and orient them with a minimum spanning tree (CGAL::jet_estimate_normals, CGAL::mst_orient_normals).
+  /// false: return the cloud without normals.
+  bool estimate_normals = true;
+  unsigned int normal_neighbors = 18;
+  /// Seed of the mesh sampler: the same seed gives the same samples.
+  std::uint64_t seed = 0;
+  /// Mesh sampling refuses (Parameter_error) a spacing that would produce more points than this.
+  std::size_t max_points = 50'000'000;
+  /// Progress and cancellation of the long steps (sampling, normal estimation); returning false stops with
+  /// an Input_error saying so.
+  Progress_callback callback;
+};
+
+/// \ingroup PkgPmorphIO
+/// What read_point_cloud() found and did, for reports and warnings.
+struct Read_report {
+  std::string format;          ///< "ply ascii", "ply binary_little_endian", "xyz", "off", "stl binary", ...
+  std::size_t points = 0;      ///< points returned
+  bool normals_in_file = false;
+  bool normals_estimated = false;  ///< normals were missing and were estimated and oriented
+  std::size_t normals_unoriented = 0;  ///< estimated normals the MST could not reach (orientation is a guess)
+  bool sampled_from_mesh = false;
+  std::size_t mesh_vertices = 0, mesh_triangles = 0;
+  double sample_spacing = 0;  ///< absolute spacing used for a mesh
+  double surface_area = 0;    ///< of a sampled mesh
+};
+
+/// \ingroup PkgPmorphIO
+/// Reads `path`, choosing the format from its extension (case-insensitive):
+/// - `.ply`: ASCII, binary little- or big-endian; properties x, y, z and optionally nx, ny, nz of element
+///   `vertex` (any numeric type; other properties and elements are skipped). Faces are ignored.
+/// - `.xyz`, `.pwn`: one point a line, `x y z` or `x y z nx ny nz` (the same on every line); empty lines and
+///   lines starting with `#` are skipped.
+/// - `.off`, `.obj`, `.stl` (ASCII or binary): the surface is sampled with sample_triangle_soup()
+///   (area-uniform, exact face normals, Poisson-disk thinning) at `options.sample_spacing`.
+///
+/// Normals read from a file are normalised. Throws Input_error, naming the file and the line (text formats) or
+/// element (binary), for a missing or unreadable file, an unknown extension, an empty cloud, a malformed or
+/// truncated file, a header whose counts do not match the data, non-numeric tokens, non-finite coordinates,
+/// zero or non-finite normals, and missing normals when `require_normals` is set. Memory is only reserved
+/// for what the file's size can actually hold, whatever a header claims.
+Oriented_point_cloud read_point_cloud(const std::string& path, const Read_options& options = {},
+                                      Read_report* report = nullptr);
+
+/// \ingroup PkgPmorphIO
+/// Estimates normals of `cloud` with a jet fit over `k` neighbours and orients them with CGAL's minimum
+/// spanning tree. Returns how many normals the MST could not orient (they keep the jet fit's sign).
+/// Throws Input_error when the cloud has fewer than 3 points, and when `callback` stops the work.
+std::size_t estimate_and_orient_normals(Oriented_point_cloud& cloud, unsigned int k = 18,
+                                        const Progress_callback& callback = {});
+
+}  // namespace pmorph
+
+#endif  // PMORPH_IO_READ_POINT_CLOUD_H

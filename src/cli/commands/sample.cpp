@@ -1,0 +1,66 @@
+// `pmorph sample MESH -o OUT [--spacing H]`: a Poisson-disk sampling of a mesh's surface with face normals.
+#include "cli.h"
+#include "io_options.h"
+
+#include <pmorph/io/read_triangle_mesh.h>
+#include <pmorph/sampling/mesh_sampling.h>
+
+#include <chrono>
+
+namespace pmorph::cli {
+namespace {
+
+struct Sample_options {
+  std::string input, output, spacing = "0.5%";
+  double oversampling = 5;
+  Output_options out;
+};
+
+const bool registered = register_command(
+    {"sample", "Sample a mesh's surface (Poisson disk, exact face normals) into a point cloud",
+     [](CLI::App& sub, Context&) {
+       auto options = std::make_shared<Sample_options>();
+       sub.add_option("mesh", options->input, "Triangle mesh (.off .obj .stl, or .ply with faces)")->required();
+       sub.add_option("-o,--output", options->output, "Output point cloud (.ply .xyz .pwn)")->required();
+       sub.add_option("--spacing", options->spacing,
+                      "Distance between neighbouring samples, absolute or % of the bounding-box diagonal")
+           ->capture_default_str();
+       sub.add_option("--oversampling", options->oversampling,
+                      "Candidates per sample before the elimination (more: more uniform, slower)")
+           ->capture_default_str()
+           ->check(CLI::Range(1.0, 100.0));
+       add_output_options(sub, options->out);
+       return std::function<int(Context&)>([options](Context& ctx) {
+         check_output_path(options->output);
+         Size_value spacing = parse_size(options->spacing, "--spacing");
+         auto start = std::chrono::steady_clock::now();
+         Triangle_soup soup = read_triangle_soup(options->input);
+         Mesh_sampling_options sampling;
+         if (spacing.percent)
+           sampling.spacing_fraction = spacing.value / 100.0;
+         else
+           sampling.spacing = spacing.value;
+         sampling.oversampling = options->oversampling;
+         sampling.seed = ctx.seed;
+         sampling.callback = ctx.progress("sampling");
+         Mesh_sampling_report report;
+         Oriented_point_cloud cloud = sample_triangle_soup(soup, sampling, &report);
+         double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+         ctx.report["input"] = {{"path", options->input},
+                                {"vertices", soup.vertices.size()},
+                                {"triangles", soup.triangles.size()},
+                                {"degenerate_triangles", report.degenerate_triangles},
+                                {"surface_area", report.surface_area}};
+         ctx.report["parameters"] = {{"spacing", report.spacing},
+                                     {"spacing_given", spacing.str()},
+                                     {"oversampling", options->oversampling},
+                                     {"seed", ctx.seed}};
+         ctx.report["candidates"] = report.candidates;
+         ctx.report["sampling_seconds"] = seconds;
+         save_points(ctx, options->output, cloud, options->out.ascii);
+         return 0;
+       });
+     }});
+
+}  // namespace
+}  // namespace pmorph::cli

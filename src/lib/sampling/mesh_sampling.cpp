@@ -1,0 +1,212 @@
+// Mesh sampling: area-uniform candidates with exact face normals, thinned by weighted sample elimination
+// (Yuksel 2015) into a Poisson-disk set.
+#include <pmorph/sampling/mesh_sampling.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Fuzzy_sphere.h>
+#include <CGAL/Kd_tree.h>
+#include <CGAL/Search_traits_3.h>
+#include <CGAL/Search_traits_adapter.h>
+#include <CGAL/property_map.h>
+
+#include <Eigen/Geometry>
+#include <boost/iterator/function_output_iterator.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace pmorph {
+
+namespace {
+
+using Kernel = CGAL::Epick;
+using Point = Kernel::Point_3;
+using Point_map = CGAL::Pointer_property_map<Point>::const_type;
+using Traits = CGAL::Search_traits_adapter<std::size_t, Point_map, CGAL::Search_traits_3<Kernel>>;
+using Tree = CGAL::Kd_tree<Traits>;
+using Sphere = CGAL::Fuzzy_sphere<Traits>;
+
+/// Uniform double in [0, 1) from 53 random bits: the same on every standard library, unlike
+/// std::uniform_real_distribution.
+double unit_random(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
+
+/// Kd_tree::search copies and assigns its output iterator, which a lambda cannot be.
+template <typename F>
+struct Visitor_ref {
+  F* f;
+  void operator()(std::size_t j) const { (*f)(j); }
+};
+
+/// A binary max-heap over candidate indices whose keys (weights) can decrease.
+class Max_heap {
+ public:
+  explicit Max_heap(const std::vector<double>& weights) : weights_(weights), heap_(weights.size()), position_(weights.size()) {
+    for (std::size_t i = 0; i < heap_.size(); ++i) heap_[i] = position_[i] = i;
+    for (std::size_t i = heap_.size() / 2; i-- > 0;) sift_down(i);
+  }
+  std::size_t top() const { return heap_.front(); }
+  void pop() {
+    swap_slots(0, heap_.size() - 1);
+    heap_.pop_back();
+    if (!heap_.empty()) sift_down(0);
+  }
+  void decreased(std::size_t item) { sift_down(position_[item]); }
+
+ private:
+  // Ties go to the smaller index: the order never depends on anything but the data.
+  bool above(std::size_t a, std::size_t b) const {
+    return weights_[a] > weights_[b] || (weights_[a] == weights_[b] && a < b);
+  }
+  void swap_slots(std::size_t i, std::size_t j) {
+    std::swap(heap_[i], heap_[j]);
+    position_[heap_[i]] = i;
+    position_[heap_[j]] = j;
+  }
+  void sift_down(std::size_t i) {
+    for (;;) {
+      std::size_t best = i, l = 2 * i + 1, r = l + 1;
+      if (l < heap_.size() && above(heap_[l], heap_[best])) best = l;
+      if (r < heap_.size() && above(heap_[r], heap_[best])) best = r;
+      if (best == i) return;
+      swap_slots(i, best);
+      i = best;
+    }
+  }
+  const std::vector<double>& weights_;
+  std::vector<std::size_t> heap_, position_;
+};
+
+}  // namespace
+
+Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_sampling_options& options,
+                                          Mesh_sampling_report* report) {
+  Mesh_sampling_report local;
+  Mesh_sampling_report& r = report ? *report : local;
+  r = Mesh_sampling_report{};
+  if (!(options.oversampling >= 1) || !std::isfinite(options.oversampling))
+    throw Parameter_error("oversampling: must be at least 1, got " + std::to_string(options.oversampling));
+  if (!(options.spacing >= 0) || !std::isfinite(options.spacing))
+    throw Parameter_error("spacing: must be positive (or 0 for the default), got " + std::to_string(options.spacing));
+  if (options.spacing == 0 && !(options.spacing_fraction > 0 && std::isfinite(options.spacing_fraction)))
+    throw Parameter_error("spacing_fraction: must be positive, got " + std::to_string(options.spacing_fraction));
+
+  // Triangle areas, normals and the bounding box of the used vertices.
+  const std::size_t nt = soup.triangles.size();
+  std::vector<double> cumulative(nt);
+  std::vector<Vector3> normals(nt);
+  Vector3 lo = Vector3::Constant(HUGE_VAL), hi = Vector3::Constant(-HUGE_VAL);
+  double area = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = soup.triangles[t];
+    for (std::size_t v : tri) {
+      if (v >= soup.vertices.size())
+        throw Input_error("triangle " + std::to_string(t) + ": vertex index " + std::to_string(v) + " out of range");
+      const Vector3& p = soup.vertices[v];
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+        throw Input_error("vertex " + std::to_string(v) + ": non-finite coordinate");
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Vector3& a = soup.vertices[tri[0]];
+    Vector3 cross = (soup.vertices[tri[1]] - a).cross(soup.vertices[tri[2]] - a);
+    double twice_area = cross.norm();
+    if (twice_area > 0 && std::isfinite(twice_area)) {
+      normals[t] = cross / twice_area;
+      area += 0.5 * twice_area;
+    } else {
+      ++r.degenerate_triangles;
+    }
+    cumulative[t] = area;
+  }
+  if (!(area > 0) || !std::isfinite(area)) throw Input_error("the mesh has no triangle of positive area");
+  const double diagonal = (hi - lo).norm();
+  const double h = options.spacing > 0 ? options.spacing : options.spacing_fraction * diagonal;
+  if (!(h > 0)) throw Parameter_error("spacing: resolves to 0 (the mesh is flat in every direction?)");
+  r.spacing = h;
+  r.surface_area = area;
+
+  // Hexagonal packing of spacing h: each sample covers sqrt(3)/2 h^2 of surface.
+  const double target = 2.0 * area / (std::sqrt(3.0) * h * h);
+  if (!(target <= double(options.max_points)))
+    throw Parameter_error("spacing: " + std::to_string(h) + " would give about " + std::to_string(std::llround(std::min(target, 1e18))) +
+                          " samples, more than the limit of " + std::to_string(options.max_points));
+  const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(target)));
+  const std::size_t m = std::max(n, static_cast<std::size_t>(std::ceil(options.oversampling * double(n))));
+  r.candidates = m;
+
+  // 1. Candidates, uniform by area.
+  std::mt19937_64 rng(options.seed);
+  std::vector<Point> candidates(m);
+  std::vector<std::size_t> triangle_of(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    double u = unit_random(rng) * area;
+    std::size_t t = static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin());
+    t = std::min(t, nt - 1);
+    while (cumulative[t] == (t == 0 ? 0.0 : cumulative[t - 1])) --t;  // never a zero-area triangle
+    const auto& tri = soup.triangles[t];
+    double s = std::sqrt(unit_random(rng)), w = unit_random(rng);
+    Vector3 p = (1 - s) * soup.vertices[tri[0]] + s * (1 - w) * soup.vertices[tri[1]] + s * w * soup.vertices[tri[2]];
+    candidates[i] = Point(p.x(), p.y(), p.z());
+    triangle_of[i] = t;
+  }
+
+  // 2. Weighted sample elimination.
+  const double two_r_max = h;
+  const double two_r_min = two_r_max * 0.65 * (1.0 - std::pow(double(n) / double(m), 1.5));
+  auto weight = [&](double d) {
+    d = std::max(d, two_r_min);
+    return std::pow(1.0 - d / two_r_max, 8);
+  };
+  std::vector<std::size_t> ids(m);
+  for (std::size_t i = 0; i < m; ++i) ids[i] = i;
+  Point_map point_map(candidates.data());
+  Tree tree(ids.begin(), ids.end(), Tree::Splitter(), Traits(point_map));
+  tree.build<CGAL::Parallel_if_available_tag>();  // built before the concurrent queries
+  auto for_each_neighbor = [&](std::size_t i, auto&& f) {
+    const Point& c = candidates[i];
+    auto visit = [&](std::size_t j) {
+      if (j == i) return;
+      double d = std::sqrt(CGAL::squared_distance(c, candidates[j]));
+      if (d < two_r_max) f(j, d);
+    };
+    tree.search(boost::make_function_output_iterator(Visitor_ref<decltype(visit)>{&visit}),
+                Sphere(c, two_r_max, 0, Traits(point_map)));
+  };
+  std::vector<double> weights(m, 0.0);
+  Progress_callback first_half;
+  if (options.callback) first_half = [&](double f) { return options.callback(0.5 * f); };
+  // Each weight is summed in the tree's (deterministic) order, whatever thread computes it.
+  bool completed = internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(
+      m, [&](std::size_t i) { for_each_neighbor(i, [&](std::size_t, double d) { weights[i] += weight(d); }); }, first_half);
+  if (!completed) throw Input_error("mesh sampling interrupted");
+
+  std::vector<char> alive(m, 1);
+  Max_heap heap(weights);
+  for (std::size_t removed = 0, to_remove = m - n; removed < to_remove; ++removed) {
+    std::size_t i = heap.top();
+    heap.pop();
+    alive[i] = 0;
+    for_each_neighbor(i, [&](std::size_t j, double d) {
+      if (!alive[j]) return;
+      weights[j] -= weight(d);
+      heap.decreased(j);
+    });
+    if (options.callback && removed % 4096 == 0 && !options.callback(0.5 + 0.5 * double(removed) / double(to_remove)))
+      throw Input_error("mesh sampling interrupted");
+  }
+
+  Oriented_point_cloud cloud;
+  cloud.reserve(n);
+  r.triangle_of_sample.reserve(n);
+  for (std::size_t i = 0; i < m; ++i) {
+    if (!alive[i]) continue;
+    const Point& p = candidates[i];
+    cloud.push_back(Vector3(p.x(), p.y(), p.z()), normals[triangle_of[i]]);
+    r.triangle_of_sample.push_back(triangle_of[i]);
+  }
+  if (options.callback && !options.callback(1.0)) throw Input_error("mesh sampling interrupted");
+  return cloud;
+}
+
+}  // namespace pmorph

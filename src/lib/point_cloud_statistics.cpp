@@ -1,25 +1,13 @@
 #include <pmorph/internal/parallel.h>
 #include <pmorph/point_cloud_statistics.h>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Orthogonal_k_neighbor_search.h>
-#include <CGAL/Search_traits_3.h>
-#include <CGAL/Search_traits_adapter.h>
-#include <CGAL/property_map.h>
+#include <pmorph/internal/neighbor_search.h>
 
 #include <cmath>
 
 namespace pmorph {
 
 Point_cloud_statistics compute_statistics(const Oriented_point_cloud& cloud) {
-  using Kernel = CGAL::Epick;
-  using Point = Kernel::Point_3;
-  using Point_map = CGAL::Pointer_property_map<Point>::const_type;
-  using Traits = CGAL::Search_traits_adapter<std::size_t, Point_map, CGAL::Search_traits_3<Kernel>>;
-  using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
-  using Tree = Search::Tree;
-  using Distance = Search::Distance;
-
   Point_cloud_statistics s;
   s.points = cloud.size();
   s.has_normals = cloud.has_normals();
@@ -32,22 +20,19 @@ Point_cloud_statistics compute_statistics(const Oriented_point_cloud& cloud) {
   s.diagonal = (s.bbox_max - s.bbox_min).norm();
   if (cloud.size() < 2) return s;
 
-  std::vector<Point> points;
-  points.reserve(cloud.size());
-  for (const Vector3& p : cloud.points) points.emplace_back(p.x(), p.y(), p.z());
-  std::vector<std::size_t> ids(points.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i;
-  Point_map point_map(points.data());
-  Tree tree(ids.begin(), ids.end(), Tree::Splitter(), Traits(point_map));
-  tree.build<CGAL::Parallel_if_available_tag>();
-  std::vector<double> nearest(points.size(), 0.0);
-  internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(points.size(), [&](std::size_t i) {
-    // Two neighbours: the point itself and the nearest other one (duplicates make the second one 0).
-    Search search(tree, points[i], 2, 0, true, Distance(point_map));
-    double best = HUGE_VAL;
-    for (const auto& neighbor : search)
-      if (neighbor.first != i) best = std::min(best, std::sqrt(neighbor.second));
-    nearest[i] = best;
+  const internal::Neighbor_search search(cloud.points);
+  std::vector<double> nearest(cloud.size(), 0.0);
+  internal::chunked_for<CGAL::Parallel_if_available_tag>(cloud.size(), [&](std::size_t b, std::size_t e) {
+    std::vector<std::size_t> indices;
+    std::vector<double> squared;
+    for (std::size_t i = b; i < e; ++i) {
+      // Two neighbours: the point itself and the nearest other one (duplicates make the second one 0).
+      search.k_nearest(cloud.points[i], 2, indices, squared);
+      double best = HUGE_VAL;
+      for (std::size_t k = 0; k < indices.size(); ++k)
+        if (indices[k] != i) best = std::min(best, std::sqrt(squared[k]));
+      nearest[i] = best;
+    }
   });
   double sum = 0;
   for (double d : nearest) {

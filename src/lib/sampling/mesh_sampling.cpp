@@ -2,15 +2,9 @@
 // (Yuksel 2015) into a Poisson-disk set.
 #include <pmorph/sampling/mesh_sampling.h>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Fuzzy_sphere.h>
-#include <CGAL/Kd_tree.h>
-#include <CGAL/Search_traits_3.h>
-#include <CGAL/Search_traits_adapter.h>
-#include <CGAL/property_map.h>
+#include <pmorph/internal/neighbor_search.h>
 
 #include <Eigen/Geometry>
-#include <boost/iterator/function_output_iterator.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -20,23 +14,9 @@ namespace pmorph {
 
 namespace {
 
-using Kernel = CGAL::Epick;
-using Point = Kernel::Point_3;
-using Point_map = CGAL::Pointer_property_map<Point>::const_type;
-using Traits = CGAL::Search_traits_adapter<std::size_t, Point_map, CGAL::Search_traits_3<Kernel>>;
-using Tree = CGAL::Kd_tree<Traits>;
-using Sphere = CGAL::Fuzzy_sphere<Traits>;
-
 /// Uniform double in [0, 1) from 53 random bits: the same on every standard library, unlike
 /// std::uniform_real_distribution.
 double unit_random(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
-
-/// Kd_tree::search copies and assigns its output iterator, which a lambda cannot be.
-template <typename F>
-struct Visitor_ref {
-  F* f;
-  void operator()(std::size_t j) const { (*f)(j); }
-};
 
 /// A binary max-heap over candidate indices whose keys (weights) can decrease.
 class Max_heap {
@@ -137,7 +117,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
 
   // 1. Candidates, uniform by area.
   std::mt19937_64 rng(options.seed);
-  std::vector<Point> candidates(m);
+  std::vector<Vector3> candidates(m);
   std::vector<std::size_t> triangle_of(m);
   for (std::size_t i = 0; i < m; ++i) {
     double u = unit_random(rng) * area;
@@ -147,7 +127,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
     const auto& tri = soup.triangles[t];
     double s = std::sqrt(unit_random(rng)), w = unit_random(rng);
     Vector3 p = (1 - s) * soup.vertices[tri[0]] + s * (1 - w) * soup.vertices[tri[1]] + s * w * soup.vertices[tri[2]];
-    candidates[i] = Point(p.x(), p.y(), p.z());
+    candidates[i] = p;
     triangle_of[i] = t;
   }
 
@@ -158,25 +138,17 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
     d = std::max(d, two_r_min);
     return std::pow(1.0 - d / two_r_max, 8);
   };
-  std::vector<std::size_t> ids(m);
-  for (std::size_t i = 0; i < m; ++i) ids[i] = i;
-  Point_map point_map(candidates.data());
-  Tree tree(ids.begin(), ids.end(), Tree::Splitter(), Traits(point_map));
-  tree.build<CGAL::Parallel_if_available_tag>();  // built before the concurrent queries
+  // Cells of the query diameter: a ball query scans few rows of few cells.
+  const internal::Neighbor_search grid(candidates, two_r_max);
   auto for_each_neighbor = [&](std::size_t i, auto&& f) {
-    const Point& c = candidates[i];
-    auto visit = [&](std::size_t j) {
-      if (j == i) return;
-      double d = std::sqrt(CGAL::squared_distance(c, candidates[j]));
-      if (d < two_r_max) f(j, d);
-    };
-    tree.search(boost::make_function_output_iterator(Visitor_ref<decltype(visit)>{&visit}),
-                Sphere(c, two_r_max, 0, Traits(point_map)));
+    grid.for_each_in_ball(candidates[i], two_r_max, [&](std::size_t j, double d2) {
+      if (j != i && d2 < two_r_max * two_r_max) f(j, std::sqrt(d2));
+    });
   };
   std::vector<double> weights(m, 0.0);
   Progress_callback first_half;
   if (options.callback) first_half = [&](double f) { return options.callback(0.5 * f); };
-  // Each weight is summed in the tree's (deterministic) order, whatever thread computes it.
+  // Each weight is summed in the grid's (deterministic) order, whatever thread computes it.
   bool completed = internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(
       m, [&](std::size_t i) { for_each_neighbor(i, [&](std::size_t, double d) { weights[i] += weight(d); }); }, first_half);
   if (!completed) throw Input_error("mesh sampling interrupted");
@@ -201,8 +173,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   r.triangle_of_sample.reserve(n);
   for (std::size_t i = 0; i < m; ++i) {
     if (!alive[i]) continue;
-    const Point& p = candidates[i];
-    cloud.push_back(Vector3(p.x(), p.y(), p.z()), normals[triangle_of[i]]);
+    cloud.push_back(candidates[i], normals[triangle_of[i]]);
     r.triangle_of_sample.push_back(triangle_of[i]);
   }
   if (options.callback && !options.callback(1.0)) throw Input_error("mesh sampling interrupted");

@@ -1,0 +1,696 @@
+// The morphological sampler Σ (Point Morphology, Sec. 3.5). See include/pmorph/sampling/morphological_sampler.h.
+#include <pmorph/sampling/morphological_sampler.h>
+
+#include <pmorph/error.h>
+#include <pmorph/internal/neighbor_search.h>
+#include <pmorph/internal/parallel.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <queue>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/parallel_sort.h>
+#endif
+
+namespace pmorph {
+
+double morphological_spacing(double pss_support, double element_min_feature_size) {
+  if (!(pss_support > 0) || !std::isfinite(pss_support))
+    throw Parameter_error("morphological_spacing: pss_support must be positive and finite");
+  if (!(element_min_feature_size > 0) || !std::isfinite(element_min_feature_size))
+    throw Parameter_error("morphological_spacing: element_min_feature_size must be positive and finite");
+  return 0.5 * std::min(pss_support, element_min_feature_size);
+}
+
+namespace internal {
+namespace {
+
+// Below this share of the normal energy along the middle direction the normals do not spread enough for a
+// visible crease (a plane, or a face sample whose vicinity barely reaches the neighbouring face); above it
+// along the weakest direction too, the vicinity holds a corner. 0.03 keeps creases down to about 20 degrees
+// where each side holds at least a tenth of the vicinity.
+constexpr double opening_share = 0.03;
+// Planes of a sharp feature meet on their line (corner): the RMS distance of the vicinity's tangent planes to
+// the QEM minimiser must stay below this fraction of σ_p, or the vicinity is curved, not creased.
+constexpr double sharp_residual = 0.1;
+// A sharp feature's normals form tight groups, one per face: normals are grouped greedily within this angle
+// of a group's first member; groups holding less than `minor_group` of the vicinity are ignored as strays.
+const double group_cos = std::cos(20.0 * 3.14159265358979323846 / 180.0);
+constexpr double minor_group = 0.02;
+// Pooled RMS spread of the normals about their group means, relative to the smallest distance between two
+// group means: a rounded edge (a cylinder, or a cylinder meeting a plane) spreads its normals continuously
+// and stays above it; a crease, even with noisy normals, stays far below.
+constexpr double group_tightness = 0.1;
+constexpr int max_groups = 8;
+// The m(π) tie-break of the elimination is evaluated on this many nearest dense neighbours.
+constexpr std::size_t importance_neighbors = 8;
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+template <typename Body>
+bool run_loop(bool parallel, std::size_t n, Body&& body, const Progress_callback& callback,
+              std::size_t chunk = 256) {
+#ifdef CGAL_LINKED_WITH_TBB
+  if (parallel) return chunked_for<CGAL::Parallel_tag>(n, std::forward<Body>(body), callback, chunk);
+#endif
+  (void)parallel;
+  return chunked_for<CGAL::Sequential_tag>(n, std::forward<Body>(body), callback, chunk);
+}
+
+// Maps a sub-stage's progress [0, 1] onto [begin, end] of the whole run.
+Progress_callback stage(const Progress_callback& callback, double begin, double end) {
+  if (!callback) return {};
+  return [&callback, begin, end](double f) { return callback(begin + (end - begin) * f); };
+}
+
+enum class Feature_kind : std::uint8_t { none, line, corner };
+
+struct Local_analysis {
+  Feature_kind kind = Feature_kind::none;
+  Vector3 point = Vector3::Zero();      // p_qem (on the line closest to the sample, or the corner)
+  Vector3 direction = Vector3::Zero();  // d_qem, the weakest singular direction (lines only)
+  double residual = 0;                  // RMS distance of the vicinity's tangent planes to p_qem
+  double importance = 0;                // m(π) of Eq. 19 against the nearest dense neighbours
+};
+
+// Greedy grouping of unit normals (see group_cos); returns whether they form at least `min_groups` tight
+// significant groups, and how many significant groups there are in `significant`.
+bool tight_normal_groups(const std::vector<Vector3>& normals, const std::vector<std::size_t>& members,
+                         int& significant) {
+  std::array<Vector3, max_groups> leader, sum;
+  std::array<double, max_groups> count{};
+  int groups = 0;
+  for (std::size_t j : members) {
+    const Vector3& n = normals[j];
+    int best = -1;
+    double best_cos = group_cos;
+    for (int g = 0; g < groups; ++g) {
+      double c = n.dot(leader[g]);
+      if (c >= best_cos) best_cos = c, best = g;
+    }
+    if (best < 0) {
+      if (groups == max_groups) return false;  // normals spread continuously: curved, not creased
+      best = groups++;
+      leader[best] = n;
+      sum[best].setZero();
+    }
+    sum[best] += n;
+    count[best] += 1;
+  }
+  const double total = double(members.size());
+  double spread = 0;  // Σ |n - mean|² = count (1 - |mean|²) for unit normals
+  std::array<Vector3, max_groups> mean;
+  int kept = 0;
+  for (int g = 0; g < groups; ++g) {
+    Vector3 m = sum[g] / count[g];
+    spread += count[g] * std::max(0.0, 1.0 - m.squaredNorm());
+    if (count[g] >= minor_group * total) mean[kept++] = m.normalized();
+  }
+  significant = kept;
+  if (kept < 2) return false;
+  double min_separation = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < kept; ++a)
+    for (int b = a + 1; b < kept; ++b) min_separation = std::min(min_separation, (mean[a] - mean[b]).norm());
+  return std::sqrt(spread / total) <= group_tightness * min_separation;
+}
+
+double squared_distance_6d(const Vector3& pa, const Vector3& ca, const Vector3& pb, const Vector3& cb) {
+  return (pa - pb).squaredNorm() + (ca - cb).squaredNorm();
+}
+
+// m(π) of Eq. 19, read as in Öztireli et al. 2010 with the 6D distance (PAPER-NOTES.md): one minus the
+// projection of k(π, ·) onto the span of the neighbours' kernels, k(u, v) = exp(-d6(u, v)²). Folding the
+// morphological weights w_ij into the kernel keeps the quadratic form a projection, so m lies in [0, 1].
+double importance(std::size_t i, const std::vector<std::size_t>& nbrs, const std::vector<Vector3>& P,
+                  const std::vector<Vector3>& C) {
+  const Eigen::Index n = Eigen::Index(nbrs.size());
+  if (n == 0) return 1.0;
+  Eigen::MatrixXd K(n, n);
+  Eigen::VectorXd k(n);
+  for (Eigen::Index a = 0; a < n; ++a) {
+    k[a] = std::exp(-squared_distance_6d(P[i], C[i], P[nbrs[a]], C[nbrs[a]]));
+    K(a, a) = 1.0 + 1e-9;  // tiny ridge: dense neighbours are nearly collinear in kernel space
+    for (Eigen::Index b = a + 1; b < n; ++b)
+      K(a, b) = K(b, a) = std::exp(-squared_distance_6d(P[nbrs[a]], C[nbrs[a]], P[nbrs[b]], C[nbrs[b]]));
+  }
+  const double projection = k.dot(K.ldlt().solve(k));
+  return std::clamp(1.0 - projection, 0.0, 1.0);
+}
+
+// QEM of the vicinity (Garland & Heckbert 1997, Kobbelt et al. 2001) and the feature test of Sec. 3.5.
+// The paper compares "the smallest singular value and the two others": we read it as λ2 / λ3 > threshold
+// with λ1 ≥ λ2 ≥ λ3 the eigenvalues of A = Σ n nᵀ (its singular values, A being symmetric positive
+// semi-definite), since λ1 / λ3 ≥ λ2 / λ3 makes the second ratio the binding one. Alone, that ratio also
+// fires on every developable patch (a cylinder has λ3 = 0), which a dilation by a ball produces everywhere
+// along rounded edges; so a line also needs visibly spread normals (opening_share), planes that meet on the
+// line (sharp_residual) and normals in two tight groups (tight_normal_groups). A corner is where all three
+// eigenvalues are large: its planes meet at one point, p_qem = A⁻¹ b.
+Local_analysis analyse(std::size_t i, const std::vector<std::size_t>& nbrs, const Morphological_samples& dense,
+                       const Morphological_sampler_options& o) {
+  Local_analysis out;
+  const std::vector<Vector3>& points = dense.cloud.points;
+  const std::vector<Vector3>& normals = dense.cloud.normals;
+  if (!o.detect_features || nbrs.size() < 6) return out;
+  // Frame centred on the sample: E(x) = xᵀ A x - 2 bᵀ x + e, x relative to p_i.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Vector3 b = Vector3::Zero();
+  double e = 0;
+  for (std::size_t j : nbrs) {
+    const Vector3& n = normals[j];
+    const double offset = n.dot(points[j] - points[i]);
+    A.noalias() += n * n.transpose();
+    b += offset * n;
+    e += offset * offset;
+  }
+  const double w = double(nbrs.size());
+  A /= w;
+  b /= w;
+  e /= w;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(A);
+  const Vector3 lambda = eig.eigenvalues();  // ascending; they sum to 1 (unit normals)
+  const Eigen::Matrix3d V = eig.eigenvectors();
+  if (lambda[1] < opening_share) return out;
+  Feature_kind kind;
+  int rank;
+  if (lambda[0] >= opening_share) {
+    kind = Feature_kind::corner;
+    rank = 3;
+  } else if (lambda[1] > o.feature_threshold * std::max(lambda[0], 0.0)) {
+    kind = Feature_kind::line;
+    rank = 2;
+  } else {
+    return out;  // between a line and a corner: the corner's own samples and its line extensions cover it
+  }
+  Vector3 x = Vector3::Zero();  // the minimiser closest to the sample: pseudo-inverse of rank `rank`
+  for (int k = 3 - rank; k < 3; ++k) x += (V.col(k).dot(b) / lambda[k]) * V.col(k);
+  const double residual = std::sqrt(std::max(0.0, x.dot(A * x) - 2 * b.dot(x) + e));
+  if (residual > sharp_residual * o.spacing || x.norm() > o.feature_radius) return out;
+  int groups = 0;
+  if (!tight_normal_groups(normals, nbrs, groups)) return out;
+  if ((kind == Feature_kind::line && groups != 2) || (kind == Feature_kind::corner && groups < 3)) return out;
+  out.kind = kind;
+  out.point = points[i] + x;
+  out.direction = V.col(0);
+  out.residual = residual;
+  return out;
+}
+
+// A hash grid over a growing set of 3D points, for the (small, sequential) feature sampling.
+class Point_hash_grid {
+ public:
+  explicit Point_hash_grid(double cell) : cell_(cell) {}
+  void insert(const Vector3& p, std::uint32_t id) { cells_[key(cell_of(p))].push_back({p, id}); }
+  template <typename F>
+  void for_each_near(const Vector3& p, F&& f) const {  // every point within one cell size of p, and more
+    const std::array<std::int64_t, 3> c = cell_of(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          auto it = cells_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          if (it == cells_.end()) continue;
+          for (const auto& entry : it->second) f(entry.first, entry.second);
+        }
+  }
+
+ private:
+  std::array<std::int64_t, 3> cell_of(const Vector3& p) const {
+    return {std::int64_t(std::floor(p.x() / cell_)), std::int64_t(std::floor(p.y() / cell_)),
+            std::int64_t(std::floor(p.z() / cell_))};
+  }
+  static std::uint64_t key(const std::array<std::int64_t, 3>& c) {
+    return splitmix64(std::uint64_t(c[0]) * 0x9E3779B1ull ^ std::uint64_t(c[1]) * 0x85EBCA77ull ^
+                      std::uint64_t(c[2]) * 0xC2B2AE3Dull);
+  }
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<std::pair<Vector3, std::uint32_t>>> cells_;
+};
+
+struct Feature_sample {
+  Vector3 point;
+  std::size_t source;  // the dense sample it was projected from: its normal and centroid are kept
+};
+
+// Π_1D*: corners first (the lowest residual wins where several samples found the same corner), then a
+// Poisson-disk sampling at σ_p of the points projected onto their lines, in seeded random order. A line
+// vicinity that reaches a corner's third face is neither a line nor a corner, so the last stretch of each
+// crease before a corner (about the QEM radius long) has no projected points of its own: each line point
+// near a corner whose line runs through that corner extends its crease to the corner with extra candidates.
+std::vector<Feature_sample> sample_features(const std::vector<Local_analysis>& analysis,
+                                            const Morphological_sampler_options& o, std::size_t& corners) {
+  const double h = o.spacing;
+  std::vector<std::size_t> corner_candidates, line_candidates;
+  for (std::size_t i = 0; i < analysis.size(); ++i) {
+    if (analysis[i].kind == Feature_kind::corner) corner_candidates.push_back(i);
+    if (analysis[i].kind == Feature_kind::line) line_candidates.push_back(i);
+  }
+  std::sort(corner_candidates.begin(), corner_candidates.end(), [&](std::size_t a, std::size_t b) {
+    return analysis[a].residual != analysis[b].residual ? analysis[a].residual < analysis[b].residual : a < b;
+  });
+  std::vector<Feature_sample> out;
+  Point_hash_grid accepted(h);
+  auto free_at = [&](const Vector3& p) {
+    bool free = true;
+    accepted.for_each_near(p, [&](const Vector3& q, std::uint32_t) { free = free && (q - p).squaredNorm() >= h * h; });
+    return free;
+  };
+  for (std::size_t i : corner_candidates)
+    if (free_at(analysis[i].point)) {
+      accepted.insert(analysis[i].point, std::uint32_t(out.size()));
+      out.push_back({analysis[i].point, i});
+    }
+  corners = out.size();
+
+  std::vector<Feature_sample> candidates;
+  candidates.reserve(line_candidates.size());
+  for (std::size_t i : line_candidates) candidates.push_back({analysis[i].point, i});
+  if (corners > 0) {
+    const double reach = o.feature_radius + h;
+    Point_hash_grid corner_grid(reach);
+    for (std::size_t c = 0; c < corners; ++c) corner_grid.insert(out[c].point, std::uint32_t(c));
+    const double step = 0.25 * h;
+    for (std::size_t i : line_candidates) {
+      const Vector3& q = analysis[i].point;
+      const Vector3& d = analysis[i].direction;
+      corner_grid.for_each_near(q, [&](const Vector3& c, std::uint32_t) {
+        const Vector3 qc = c - q;
+        const double length = qc.norm();
+        if (length > reach || (qc - qc.dot(d) * d).norm() > 0.25 * h) return;
+        const int pieces = int(std::ceil(length / step));
+        for (int k = 1; k < pieces; ++k) candidates.push_back({q + (double(k) / pieces) * qc, i});
+      });
+    }
+  }
+  std::vector<std::pair<std::uint64_t, std::size_t>> order(candidates.size());
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    order[k] = {splitmix64(o.random_seed ^ splitmix64(0x1D00000000ull + k)), k};
+  std::sort(order.begin(), order.end());
+  for (const auto& entry : order) {
+    const Feature_sample& f = candidates[entry.second];
+    if (free_at(f.point)) {
+      accepted.insert(f.point, std::uint32_t(out.size()));
+      out.push_back(f);
+    }
+  }
+  return out;
+}
+
+// The cell grid of the 2D stage. Cells are 2 σ_p wide: every pair of samples within the weights' support
+// (6D distance < 2, hence 3D distance < 2 σ_p) lies in adjacent cells. Blocks of 4³ cells are processed in
+// eight phases by the parity of their coordinates, so that blocks of one phase are at least a block apart,
+// never interact, and can run concurrently: the result depends on the seed only, not on the thread count.
+struct Cell_grid {
+  static constexpr int bits = 21;
+  Vector3 origin;
+  double cell = 0;
+  std::vector<std::size_t> order;            // dense samples sorted by (cell key, random key)
+  std::vector<std::uint64_t> cell_key;       // per cell
+  std::vector<std::size_t> cell_begin;       // per cell + 1, into `order`; extra cells (features only) are empty
+  std::vector<std::array<std::int32_t, 27>> cell_neighbors;  // ids of the 27 cells around (self included), -1 absent
+  std::vector<std::uint32_t> cell_block;     // block id per cell
+  std::vector<std::vector<std::uint32_t>> block_cells;
+  std::vector<std::uint8_t> block_phase;
+  std::unordered_map<std::uint64_t, std::uint32_t> cell_of_key;
+
+  std::array<std::int64_t, 3> coords(const Vector3& p) const {
+    const Vector3 r = (p - origin) / cell;
+    return {std::int64_t(std::floor(r.x())), std::int64_t(std::floor(r.y())), std::int64_t(std::floor(r.z()))};
+  }
+  static std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (std::uint64_t(x) << (2 * bits)) | (std::uint64_t(y) << bits) | std::uint64_t(z);
+  }
+  std::uint64_t key(const Vector3& p) const {
+    const auto c = coords(p);
+    return pack(c[0], c[1], c[2]);
+  }
+};
+
+Cell_grid build_grid(const std::vector<Vector3>& points, const std::vector<Vector3>& extra,
+                     const Morphological_sampler_options& o, bool parallel) {
+  Cell_grid g;
+  g.cell = 2 * o.spacing;
+  Vector3 lo = points[0], hi = points[0];
+  for (const Vector3& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  // Feature samples lie within the QEM radius of a dense sample: a margin of two cells keeps them inside.
+  const double margin = 2 * g.cell + o.feature_radius;
+  g.origin = lo - Vector3::Constant(margin);
+  const Vector3 extent = (hi - lo + Vector3::Constant(2 * margin)) / g.cell;
+  if (extent.maxCoeff() >= double((1 << Cell_grid::bits) - 2))
+    throw Parameter_error("morphological_sample: spacing is too small for the extent of the input (more than "
+                          "2 million cells along one axis)");
+  const std::size_t n = points.size();
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> keyed(n);  // (cell key, random key) per dense sample
+  run_loop(parallel, n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) keyed[i] = {g.key(points[i]), splitmix64(o.random_seed ^ splitmix64(i))};
+  }, {});
+  g.order.resize(n);
+  for (std::size_t i = 0; i < n; ++i) g.order[i] = i;
+  // (cell key, random key, index) is a strict total order, so any sort gives the same permutation.
+  auto less = [&](std::size_t a, std::size_t b) {
+    if (keyed[a] != keyed[b]) return keyed[a] < keyed[b];
+    return a < b;
+  };
+#ifdef CGAL_LINKED_WITH_TBB
+  if (parallel) tbb::parallel_sort(g.order.begin(), g.order.end(), less);
+  else
+#endif
+    std::sort(g.order.begin(), g.order.end(), less);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint64_t key = keyed[g.order[k]].first;
+    if (k == 0 || key != g.cell_key.back()) {
+      g.cell_of_key.emplace(key, std::uint32_t(g.cell_key.size()));
+      g.cell_key.push_back(key);
+      g.cell_begin.push_back(k);
+    }
+  }
+  for (const Vector3& p : extra) {
+    const std::uint64_t key = g.key(p);
+    if (g.cell_of_key.emplace(key, std::uint32_t(g.cell_key.size())).second) {
+      g.cell_key.push_back(key);
+      g.cell_begin.push_back(n);
+    }
+  }
+  g.cell_begin.push_back(n);
+  const std::size_t cells = g.cell_key.size();
+  const std::uint64_t mask = (std::uint64_t(1) << Cell_grid::bits) - 1;
+  g.cell_neighbors.resize(cells);
+  g.cell_block.resize(cells);
+  std::unordered_map<std::uint64_t, std::uint32_t> block_of_key;
+  for (std::size_t c = 0; c < cells; ++c) {
+    const std::uint64_t k = g.cell_key[c];
+    const std::int64_t x = std::int64_t((k >> (2 * Cell_grid::bits)) & mask);
+    const std::int64_t y = std::int64_t((k >> Cell_grid::bits) & mask);
+    const std::int64_t z = std::int64_t(k & mask);
+    int slot = 0;
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          auto it = g.cell_of_key.find(Cell_grid::pack(x + dx, y + dy, z + dz));
+          g.cell_neighbors[c][slot++] = it == g.cell_of_key.end() ? -1 : std::int32_t(it->second);
+        }
+    const std::uint64_t block_key = Cell_grid::pack(x >> 2, y >> 2, z >> 2);
+    auto inserted = block_of_key.emplace(block_key, std::uint32_t(g.block_cells.size()));
+    if (inserted.second) {
+      g.block_cells.emplace_back();
+      g.block_phase.push_back(std::uint8_t(((x >> 2) & 1) | (((y >> 2) & 1) << 1) | (((z >> 2) & 1) << 2)));
+    }
+    g.cell_block[c] = inserted.first->second;
+    g.block_cells[inserted.first->second].push_back(std::uint32_t(c));
+  }
+  return g;
+}
+
+enum Status : std::uint8_t { live = 0, selected = 1, eliminated = 2 };
+
+// Π_2D*: weighted sample elimination (Yuksel 2015) in the 6D metric of Eq. 17-18, instead of the paper's
+// randomized linear scan with local gradient ascent of Σ m(π) (Öztireli et al. 2010). Both aim at a
+// blue-noise set in the 6D metric; elimination gets there in one pass without a linear solve per candidate
+// and gives a better minimum distance than a scan. Each block removes, while any of its samples has another
+// (or a fixed sample: Π_1D*, earlier blocks) within 6D distance 1, the sample of highest weight
+// Σ (1 - d/2)^8 over its neighbours within 2. Ties (regular dense grids) go to the lower m(π) of Eq. 19,
+// then the seeded random key. A fill pass then re-admits, in the same seeded order, every eliminated sample
+// that ended up farther than 1 from all kept ones, so the result is a maximal Poisson-disk set at radius σ_p.
+class Blue_noise_2d {
+ public:
+  Blue_noise_2d(const Cell_grid& grid, const std::vector<Vector3>& P, const std::vector<Vector3>& C,
+                const std::vector<Local_analysis>& analysis, const std::vector<Vector3>& fixed_points,
+                const std::vector<Vector3>& fixed_P, const std::vector<Vector3>& fixed_C, std::uint64_t seed)
+      : g_(grid), P_(P), C_(C), analysis_(analysis), fixed_P_(fixed_P), fixed_C_(fixed_C), seed_(seed),
+        status_(P.size(), live), local_(P.size(), 0), fixed_in_cell_(grid.cell_key.size()),
+        kept_in_cell_(grid.cell_key.size()) {
+    cell_of_sample_.resize(P.size());
+    for (std::size_t c = 0; c + 1 < g_.cell_begin.size(); ++c)
+      for (std::size_t k = g_.cell_begin[c]; k < g_.cell_begin[c + 1]; ++k) cell_of_sample_[g_.order[k]] = std::uint32_t(c);
+    for (std::size_t f = 0; f < fixed_P_.size(); ++f)
+      fixed_in_cell_[g_.cell_of_key.at(g_.key(fixed_points[f]))].push_back(std::uint32_t(f));
+  }
+
+  bool run(bool parallel, const Progress_callback& callback) {
+    std::array<std::vector<std::uint32_t>, 8> phases;
+    for (std::size_t b = 0; b < g_.block_cells.size(); ++b) phases[g_.block_phase[b]].push_back(std::uint32_t(b));
+    for (int pass = 0; pass < 2; ++pass)  // elimination takes most of the time, the fill pass little
+      for (int ph = 0; ph < 8; ++ph) {
+        const double begin = pass == 0 ? 0.9 * ph / 8 : 0.9 + 0.1 * ph / 8;
+        const double end = begin + (pass == 0 ? 0.9 : 0.1) / 8;
+        const std::vector<std::uint32_t>& blocks = phases[ph];
+        bool ok = run_loop(parallel, blocks.size(), [&](std::size_t b, std::size_t e) {
+          for (std::size_t k = b; k < e; ++k) pass == 0 ? eliminate(blocks[k]) : fill(blocks[k]);
+        }, stage(callback, begin, end), 1);
+        if (!ok) return false;
+      }
+    return true;
+  }
+
+  // Kept samples in a deterministic order (cells in key order, random order inside a cell).
+  std::vector<std::size_t> kept() const {
+    std::vector<std::size_t> out;
+    for (std::size_t k = 0; k < g_.order.size(); ++k)
+      if (status_[g_.order[k]] == selected) out.push_back(g_.order[k]);
+    return out;
+  }
+
+ private:
+  // Calls f(d6²) for every fixed or already kept sample in the cells around cell c; f returns false to stop.
+  template <typename F>
+  void for_each_kept_near(std::uint32_t c, const Vector3& p, const Vector3& cc, F&& f) const {
+    for (std::int32_t nc : g_.cell_neighbors[c]) {
+      if (nc < 0) continue;
+      for (std::uint32_t fi : fixed_in_cell_[nc])
+        if (!f(squared_distance_6d(p, cc, fixed_P_[fi], fixed_C_[fi]))) return;
+      for (std::uint32_t s : kept_in_cell_[nc])
+        if (!f(squared_distance_6d(p, cc, P_[s], C_[s]))) return;
+    }
+  }
+
+  bool conflicts_with_kept(std::size_t i) const {
+    bool conflict = false;
+    for_each_kept_near(cell_of_sample_[i], P_[i], C_[i], [&](double d2) { return !(conflict = d2 < 1.0); });
+    return conflict;
+  }
+
+  // Yuksel 2015's elimination weight (1 - d / 2)^8 (his alpha = 8), d the 6D distance in units of σ_p.
+  static double weight(double d2) {
+    const double x = 1.0 - 0.5 * std::sqrt(d2), x2 = x * x, x4 = x2 * x2;
+    return x4 * x4;
+  }
+
+  void eliminate(std::uint32_t block) {
+    std::vector<std::size_t> members;
+    for (std::uint32_t c : g_.block_cells[block])
+      for (std::size_t k = g_.cell_begin[c]; k < g_.cell_begin[c + 1]; ++k) {
+        const std::size_t i = g_.order[k];
+        if (conflicts_with_kept(i)) status_[i] = eliminated;
+        else members.push_back(i);
+      }
+    const std::size_t n = members.size();
+    for (std::size_t a = 0; a < n; ++a) local_[members[a]] = std::uint32_t(a);
+    std::vector<double> w(n, 0.0);
+    std::vector<std::uint32_t> conflicts(n, 0);
+    struct Neighbor { std::uint32_t local; float weight; bool conflict; };
+    std::vector<std::size_t> first(n + 1, 0);
+    std::vector<Neighbor> nbrs;
+    for (std::size_t a = 0; a < n; ++a) {
+      const std::size_t i = members[a];
+      const std::uint32_t c = cell_of_sample_[i];
+      for_each_kept_near(c, P_[i], C_[i], [&](double d2) {
+        if (d2 < 4.0) w[a] += weight(d2);
+        return true;
+      });
+      for (std::int32_t nc : g_.cell_neighbors[c]) {
+        if (nc < 0 || g_.cell_block[nc] != block) continue;
+        for (std::size_t k = g_.cell_begin[nc]; k < g_.cell_begin[nc + 1]; ++k) {
+          const std::size_t j = g_.order[k];
+          if (j == i || status_[j] != live) continue;
+          const double d2 = squared_distance_6d(P_[i], C_[i], P_[j], C_[j]);
+          if (d2 >= 4.0) continue;
+          const double wt = weight(d2);
+          nbrs.push_back({local_[j], float(wt), d2 < 1.0});
+          w[a] += wt;
+          if (d2 < 1.0) ++conflicts[a];
+        }
+      }
+      first[a + 1] = nbrs.size();
+    }
+    struct Entry {
+      double w, m;
+      std::uint64_t key;
+      std::uint32_t local;
+      bool operator<(const Entry& o) const {  // max-heap: highest weight, then lowest importance, then key
+        if (w != o.w) return w < o.w;
+        if (m != o.m) return m > o.m;
+        return key < o.key;
+      }
+    };
+    std::priority_queue<Entry> heap;
+    auto push = [&](std::size_t a) {
+      heap.push({w[a], analysis_[members[a]].importance, splitmix64(seed_ ^ splitmix64(members[a])),
+                 std::uint32_t(a)});
+    };
+    for (std::size_t a = 0; a < n; ++a)
+      if (conflicts[a] > 0) push(a);
+    while (!heap.empty()) {
+      const Entry top = heap.top();
+      heap.pop();
+      const std::size_t a = top.local;
+      const std::size_t i = members[a];
+      if (status_[i] != live || conflicts[a] == 0 || top.w != w[a]) continue;  // stale entry
+      status_[i] = eliminated;
+      for (std::size_t k = first[a]; k < first[a + 1]; ++k) {
+        const Neighbor& nb = nbrs[k];
+        if (status_[members[nb.local]] != live) continue;
+        w[nb.local] -= nb.weight;
+        if (nb.conflict) --conflicts[nb.local];
+        if (conflicts[nb.local] > 0) push(nb.local);
+      }
+    }
+    for (std::size_t i : members)
+      if (status_[i] == live) {
+        status_[i] = selected;
+        kept_in_cell_[cell_of_sample_[i]].push_back(std::uint32_t(i));
+      }
+  }
+
+  void fill(std::uint32_t block) {
+    for (std::uint32_t c : g_.block_cells[block])
+      for (std::size_t k = g_.cell_begin[c]; k < g_.cell_begin[c + 1]; ++k) {
+        const std::size_t i = g_.order[k];
+        if (status_[i] != eliminated || conflicts_with_kept(i)) continue;
+        status_[i] = selected;
+        kept_in_cell_[c].push_back(std::uint32_t(i));
+      }
+  }
+
+  const Cell_grid& g_;
+  const std::vector<Vector3>& P_;
+  const std::vector<Vector3>& C_;
+  const std::vector<Local_analysis>& analysis_;
+  const std::vector<Vector3>& fixed_P_;
+  const std::vector<Vector3>& fixed_C_;
+  std::uint64_t seed_;
+  std::vector<std::uint8_t> status_;
+  std::vector<std::uint32_t> local_;  // per sample, its index in its block's elimination (blocks are disjoint)
+  std::vector<std::uint32_t> cell_of_sample_;
+  std::vector<std::vector<std::uint32_t>> fixed_in_cell_;
+  std::vector<std::vector<std::uint32_t>> kept_in_cell_;  // written only by the block owning the cell
+};
+
+void validate(const Morphological_samples& dense, const Morphological_sampler_options& o) {
+  if (!(o.spacing > 0) || !std::isfinite(o.spacing))
+    throw Parameter_error("morphological_sample: spacing must be positive and finite");
+  if (!(o.centroid_scale >= 0) || !std::isfinite(o.centroid_scale))
+    throw Parameter_error("morphological_sample: centroid_scale must be positive and finite (0: default)");
+  if (!(o.feature_threshold > 1) || !std::isfinite(o.feature_threshold))
+    throw Parameter_error("morphological_sample: feature_threshold must be a finite ratio above 1");
+  if (!(o.feature_radius >= 0) || !std::isfinite(o.feature_radius))
+    throw Parameter_error("morphological_sample: feature_radius must be positive and finite (0: default)");
+  const std::size_t n = dense.cloud.size();
+  if (n == 0) return;
+  if (!dense.cloud.has_normals())
+    throw Input_error("morphological_sample: the dense sampling has " + std::to_string(dense.cloud.normals.size()) +
+                      " normals for " + std::to_string(n) + " points");
+  if (dense.centroids.size() != n)
+    throw Input_error("morphological_sample: the dense sampling has " + std::to_string(dense.centroids.size()) +
+                      " centroids for " + std::to_string(n) + " points");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!dense.cloud.points[i].allFinite() || !dense.centroids[i].allFinite())
+      throw Input_error("morphological_sample: sample " + std::to_string(i) + " has a non-finite coordinate");
+    const double len = dense.cloud.normals[i].norm();
+    if (!(std::abs(len - 1) < 1e-3))
+      throw Input_error("morphological_sample: the normal of sample " + std::to_string(i) + " is not unit length");
+  }
+}
+
+}  // namespace
+
+Morphological_samples morphological_sample(const Morphological_samples& dense,
+                                           const Morphological_sampler_options& options, bool parallel,
+                                           const Progress_callback& callback) {
+  Morphological_sampler_options o = options;
+  validate(dense, o);
+  if (o.centroid_scale == 0) o.centroid_scale = 2 * o.spacing;
+  if (o.feature_radius == 0) o.feature_radius = 2.5 * o.spacing;
+  Morphological_samples out;
+  const std::size_t n = dense.size();
+  if (n == 0) return out;
+  const std::vector<Vector3>& points = dense.cloud.points;
+
+  // Scaled coordinates: the 6D distance of Eq. 17-18 is the Euclidean distance of (p / σ_p, c* / σ_c).
+  std::vector<Vector3> P(n), C(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    P[i] = points[i] / o.spacing;
+    C[i] = dense.centroids[i] / o.centroid_scale;
+  }
+
+  // Per sample: the QEM feature test of its vicinity and its importance m(π).
+  const Neighbor_search search(points);
+  std::vector<Local_analysis> analysis(n);
+  const double r2 = o.feature_radius * o.feature_radius;
+  bool ok = run_loop(parallel, n, [&](std::size_t b, std::size_t e) {
+    std::vector<std::size_t> nbrs;
+    std::vector<std::pair<double, std::size_t>> by_distance;
+    for (std::size_t i = b; i < e; ++i) {
+      nbrs.clear();
+      by_distance.clear();
+      search.for_each_in_ball(points[i], o.feature_radius, [&](std::size_t j, double d2) {
+        if (d2 > r2) return;
+        nbrs.push_back(j);
+        if (j != i) by_distance.emplace_back(d2, j);
+      });
+      analysis[i] = analyse(i, nbrs, dense, o);
+      const std::size_t k = std::min(importance_neighbors, by_distance.size());
+      std::partial_sort(by_distance.begin(), by_distance.begin() + std::ptrdiff_t(k), by_distance.end());
+      std::vector<std::size_t> nearest(k);
+      for (std::size_t a = 0; a < k; ++a) nearest[a] = by_distance[a].second;
+      analysis[i].importance = importance(i, nearest, P, C);
+    }
+  }, stage(callback, 0.0, 0.45), 64);
+  if (!ok) return {};
+
+  std::size_t corners = 0;
+  const std::vector<Feature_sample> features =
+      o.detect_features ? sample_features(analysis, o, corners) : std::vector<Feature_sample>();
+  if (callback && !callback(0.5)) return {};
+  std::vector<Vector3> fixed_points(features.size()), fixed_P(features.size()), fixed_C(features.size());
+  for (std::size_t f = 0; f < features.size(); ++f) {
+    fixed_points[f] = features[f].point;
+    fixed_P[f] = features[f].point / o.spacing;
+    fixed_C[f] = C[features[f].source];
+  }
+
+  const Cell_grid grid = build_grid(points, fixed_points, o, parallel);
+  Blue_noise_2d blue_noise(grid, P, C, analysis, fixed_points, fixed_P, fixed_C, o.random_seed);
+  if (!blue_noise.run(parallel, stage(callback, 0.5, 1.0))) return {};
+  const std::vector<std::size_t> kept = blue_noise.kept();
+
+  out.cloud.reserve(features.size() + kept.size());
+  out.centroids.reserve(features.size() + kept.size());
+  for (const Feature_sample& f : features) {
+    out.cloud.push_back(f.point, dense.cloud.normals[f.source]);
+    out.centroids.push_back(dense.centroids[f.source]);
+  }
+  for (std::size_t i : kept) {
+    out.cloud.push_back(points[i], dense.cloud.normals[i]);
+    out.centroids.push_back(dense.centroids[i]);
+  }
+  out.feature_count = features.size();
+  out.corner_count = corners;
+  return out;
+}
+
+}  // namespace internal
+}  // namespace pmorph

@@ -126,7 +126,8 @@ inline Vector3 checked_normal(const std::string& path, const std::string& where,
   if (!is_finite(n)) fail(path, where + ": non-finite normal");
   double length = n.norm();
   if (!(length > 0) || !std::isfinite(length)) fail(path, where + ": zero normal");
-  return n / length;
+  // Already unit (as pmorph writes them): keep the exact bits so that files round-trip.
+  return std::abs(length - 1) <= 4e-16 ? n : Vector3(n / length);
 }
 
 /// Result of pmorph's own PLY parser: vertex positions, normals when present, faces when present.

@@ -250,9 +250,10 @@ Ply_data parse_ply(const std::string& path, const std::string& bytes, bool want_
         const bool first = first_value;
         first_value = false;
         if (first ? !tokens.next(token) : !tokens.next_on_line(token)) {
+          const std::string place = where();
           if (first || tokens.at_end())
-            fail(path, where() + ": data ends before " + what + " (truncated file, or the header's counts are wrong)");
-          fail(path, where() + ": line ends before " + what);
+            fail(path, place + ": data ends before " + what + " (truncated file, or the header's counts are wrong)");
+          fail(path, place + ": line ends before " + what);
         }
         if (!parse_double(token, v)) fail(path, where() + ": " + what + " is not a number: " + quoted(token));
         if (is_integer(type) && (v != std::floor(v) || !std::isfinite(v)))

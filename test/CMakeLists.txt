@@ -7,7 +7,7 @@ add_library(pmorph_test_support INTERFACE)
 target_include_directories(pmorph_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pmorph_test_support INTERFACE PMORPH_CGAL_DATA_DIR="${PMORPH_CGAL_DATA_DIR}"
                            PMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PMORPH_CLI_PATH="$<TARGET_FILE:pmorph_cli>")
-target_link_libraries(pmorph_test_support INTERFACE pmorph::pmorph GTest::gtest GTest::gtest_main)
+target_link_libraries(pmorph_test_support INTERFACE pmorph::pmorph GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 
 file(GLOB PMORPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${PMORPH_TEST_SOURCES})

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pmorph ") + PMORPH_VERSION_STRING);
   app.require_subcommand(1);
   Context ctx;
-  app.add_option("--threads", ctx.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", ctx.threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 4096));
   app.add_option("--seed", ctx.seed, "Seed of every random choice (same seed, same output)");
   app.add_flag("--json", ctx.json, "Print one JSON object with counts, parameters and timings on stdout");
   app.add_flag("--quiet", ctx.quiet, "No progress bar or messages on stderr");
@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, std::function<int(Context&)>>> actions;
   for (const Command& command : registered_commands()) {
     CLI::App* sub = app.add_subcommand(command.name, command.summary);
+    sub->footer("Global options --threads N, --seed N, --json and --quiet may come before or after the command.");
     actions.emplace_back(sub, command.setup(*sub, ctx));
   }
 
@@ -35,6 +36,22 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // CLI11 says "A subcommand is required" for a misspelt command: name it instead.
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--threads" || arg == "--seed") {
+        ++i;
+        continue;
+      }
+      if (arg.empty() || arg[0] == '-') continue;
+      bool known = false;
+      for (const Command& command : registered_commands()) known = known || command.name == arg;
+      if (!known) {
+        std::cerr << "error: unknown command '" << arg << "' (pmorph --help lists them)\n";
+        return 2;
+      }
+      break;
+    }
     app.exit(e);
     return 2;
   } catch (const std::exception& e) {  // a size or value rejected by a command's own parser

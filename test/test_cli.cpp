@@ -1,0 +1,202 @@
+// The pmorph command as a user runs it: help, version, exit statuses, global options on either side of the
+// command name, the JSON report, and the info and sample commands on real files.
+#include "test_data.h"
+
+#include <pmorph/io/read_point_cloud.h>
+#include <pmorph/io/write_point_cloud.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Cli_run {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pmorph_test_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string file(const std::string& name) const { return (dir_ / name).string(); }
+
+  /// Runs `pmorph <args>` (arguments are passed through the shell, quoted by the caller where needed).
+  Cli_run run(const std::string& args) const {
+    const std::string command = std::string("'") + PMORPH_CLI_PATH + "' " + args + " >'" + file("stdout") +
+                                "' 2>'" + file("stderr") + "'";
+    Cli_run r;
+    int raw = std::system(command.c_str());
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = slurp(file("stdout"));
+    r.err = slurp(file("stderr"));
+    return r;
+  }
+
+  /// A small cloud on a sphere of radius 2 (with or without normals).
+  std::string sphere(const std::string& name, bool normals) const {
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> g;
+    pmorph::Oriented_point_cloud c;
+    for (int i = 0; i < 400; ++i) {
+      pmorph::Vector3 d(g(rng), g(rng), g(rng));
+      d.normalize();
+      c.points.push_back(2 * d);
+      if (normals) c.normals.push_back(d);
+    }
+    pmorph::write_point_cloud(file(name), c);
+    return file(name);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, HelpAndVersion) {
+  Cli_run r = run("--help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("info"), std::string::npos);
+  EXPECT_NE(r.out.find("sample"), std::string::npos);
+  EXPECT_NE(r.out.find("--threads"), std::string::npos);
+  r = run("info --help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("--sample-spacing"), std::string::npos);
+  EXPECT_NE(r.out.find("--require-normals"), std::string::npos);
+  r = run("sample --help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("--spacing"), std::string::npos);
+  r = run("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out.rfind("pmorph ", 0), 0u) << r.out;
+}
+
+TEST_F(Cli, BadUsageExitsWith2) {
+  EXPECT_EQ(run("").status, 2);
+  Cli_run r = run("frobnicate x");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown command 'frobnicate'"), std::string::npos) << r.err;
+  EXPECT_EQ(run("info").status, 2);                           // missing input
+  EXPECT_EQ(run("info a.ply --no-such-option").status, 2);
+  EXPECT_EQ(run("--threads -3 info a.ply").status, 2);
+  EXPECT_EQ(run("--threads two info a.ply").status, 2);
+  const std::string cloud = sphere("s.ply", true);
+  r = run("info '" + cloud + "' --sample-spacing 0%");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--sample-spacing"), std::string::npos) << r.err;
+  EXPECT_EQ(run("sample '" + cloud + "' -o '" + file("o.las") + "'").status, 2);  // unknown output format
+}
+
+TEST_F(Cli, BadInputExitsWith1AndNamesTheFile) {
+  Cli_run r = run("info '" + file("missing.ply") + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("missing.ply"), std::string::npos) << r.err;
+  std::ofstream(file("bad.xyz")) << "1 2 3\n4 5 x\n";
+  r = run("info '" + file("bad.xyz") + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("bad.xyz: line 2"), std::string::npos) << r.err;
+  const std::string bare = sphere("bare.xyz", false);
+  r = run("info --require-normals '" + bare + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("normals are required"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, InfoReportsTheCloudInJsonWithGlobalOptionsAfterTheCommand) {
+  const std::string cloud = sphere("s.ply", true);
+  Cli_run r = run("info '" + cloud + "' --json --threads 1 --seed 9 --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["command"], "info");
+  EXPECT_EQ(j["input"]["points"], 400);
+  EXPECT_EQ(j["normals_present"], true);
+  // A sphere of radius 2 sampled by 400 points: bbox within [-2, 2]^3, touching it closely.
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LE(double(j["bbox"]["max"][a]), 2.0);
+    EXPECT_GT(double(j["bbox"]["max"][a]), 1.9);
+    EXPECT_GE(double(j["bbox"]["min"][a]), -2.0);
+  }
+  const double diagonal = j["diagonal"];
+  EXPECT_GT(diagonal, 1.9 * 2 * std::sqrt(3.0));
+  EXPECT_LE(diagonal, 4 * std::sqrt(3.0));
+  // Mean nearest-neighbour distance of 400 random points on area 16 pi: about 0.5 / sqrt(density).
+  const double expected = 0.5 / std::sqrt(400 / (16 * M_PI));
+  EXPECT_GT(double(j["mean_spacing"]), 0.7 * expected);
+  EXPECT_LT(double(j["mean_spacing"]), 1.3 * expected);
+  // Global options before the command give the same report.
+  Cli_run before = run("--json --threads 1 --quiet info '" + cloud + "'");
+  ASSERT_EQ(before.status, 0);
+  nlohmann::json k = nlohmann::json::parse(before.out);
+  EXPECT_EQ(k["mean_spacing"], j["mean_spacing"]);
+  // Human-readable form.
+  r = run("info '" + cloud + "'");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("points:        400"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("normals:       present"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, InfoSaysWhenNormalsAreAbsent) {
+  Cli_run r = run("--json info '" + sphere("bare.xyz", false) + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["normals_present"], false);
+}
+
+TEST_F(Cli, SampleWritesAPoissonDiskCloudDeterministically) {
+  const std::string off = file("tetra.off");
+  std::ofstream(off) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  Cli_run r = run("sample '" + off + "' -o '" + file("a.ply") + "' --spacing 0.05 --seed 4 --threads 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["command"], "sample");
+  EXPECT_EQ(double(j["parameters"]["spacing"]), 0.05);
+  const double area = 1.5 + std::sqrt(3.0) / 2;
+  const double expected = 2 * area / (std::sqrt(3.0) * 0.05 * 0.05);
+  const std::size_t n = j["output"]["points"];
+  EXPECT_LE(std::abs(double(n) - expected), 1.0);
+  pmorph::Read_options strict;
+  strict.require_normals = true;
+  pmorph::Oriented_point_cloud a = pmorph::read_point_cloud(file("a.ply"), strict);
+  EXPECT_EQ(a.size(), n);
+  // Same seed with 2 threads, written as ASCII PLY: the same doubles.
+  r = run("--threads 2 sample '" + off + "' -o '" + file("b.ply") + "' --spacing 0.05 --seed 4 --ascii --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
+  pmorph::Oriented_point_cloud b = pmorph::read_point_cloud(file("b.ply"), strict);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]);
+  // A percentage of the diagonal (sqrt 2 for the unit tetrahedron's bbox diagonal sqrt 3).
+  r = run("--json sample '" + off + "' -o '" + file("c.xyz") + "' --spacing 5%");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NEAR(double(nlohmann::json::parse(r.out)["parameters"]["spacing"]), 0.05 * std::sqrt(3.0), 1e-15);
+}
+
+TEST_F(Cli, MeshInputsAreSampledWhenReadAsClouds) {
+  PMORPH_REQUIRE_CGAL_DATA(mesh, "meshes/fandisk.off");
+  Cli_run r = run("info '" + mesh + "' --json --sample-spacing 1%");
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["input"]["normals"], "mesh faces");
+  EXPECT_EQ(j["input"]["mesh"]["triangles"], 12946);
+  EXPECT_NEAR(double(j["input"]["mesh"]["sample_spacing"]), 0.01 * double(j["diagonal"]), 1e-3 * double(j["diagonal"]));
+}
+
+}  // namespace

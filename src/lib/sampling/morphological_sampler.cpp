@@ -161,24 +161,27 @@ double importance(std::size_t i, const std::vector<std::size_t>& nbrs, const std
 // along rounded edges; so a line also needs visibly spread normals (opening_share), planes that meet on the
 // line (sharp_residual) and normals in two tight groups (tight_normal_groups). A corner is where all three
 // eigenvalues are large: its planes meet at one point, p_qem = A⁻¹ b.
-Local_analysis analyse(std::size_t i, const std::vector<std::size_t>& nbrs, const Morphological_samples& dense,
-                       const Morphological_sampler_options& o) {
+Local_analysis analyse(std::size_t i, const Neighbor_search& search, const Morphological_samples& dense,
+                       const Morphological_sampler_options& o, std::vector<std::size_t>& nbrs) {
   Local_analysis out;
   const std::vector<Vector3>& points = dense.cloud.points;
   const std::vector<Vector3>& normals = dense.cloud.normals;
-  if (!o.detect_features || nbrs.size() < 6) return out;
   // Frame centred on the sample: E(x) = xᵀ A x - 2 bᵀ x + e, x relative to p_i.
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Vector3 b = Vector3::Zero();
   double e = 0;
-  for (std::size_t j : nbrs) {
+  std::size_t count = 0;
+  const Vector3 p = points[i];
+  search.for_each_in_ball(p, o.feature_radius, [&](std::size_t j, double) {
     const Vector3& n = normals[j];
-    const double offset = n.dot(points[j] - points[i]);
+    const double offset = n.dot(points[j] - p);
     A.noalias() += n * n.transpose();
     b += offset * n;
     e += offset * offset;
-  }
-  const double w = double(nbrs.size());
+    ++count;
+  });
+  if (count < 6) return out;
+  const double w = double(count);
   A /= w;
   b /= w;
   e /= w;
@@ -202,6 +205,8 @@ Local_analysis analyse(std::size_t i, const std::vector<std::size_t>& nbrs, cons
   const double residual = std::sqrt(std::max(0.0, x.dot(A * x) - 2 * b.dot(x) + e));
   if (residual > sharp_residual * o.spacing || x.norm() > o.feature_radius) return out;
   int groups = 0;
+  nbrs.clear();
+  search.in_ball(p, o.feature_radius, nbrs);
   if (!tight_normal_groups(normals, nbrs, groups)) return out;
   if ((kind == Feature_kind::line && groups != 2) || (kind == Feature_kind::corner && groups < 3)) return out;
   out.kind = kind;
@@ -427,15 +432,22 @@ enum Status : std::uint8_t { live = 0, selected = 1, eliminated = 2 };
 // that ended up farther than 1 from all kept ones, so the result is a maximal Poisson-disk set at radius σ_p.
 class Blue_noise_2d {
  public:
+  // Works on slots (positions in grid.order), so that a cell's samples are contiguous in memory: blocks
+  // running concurrently then write to disjoint stretches of the state arrays.
   Blue_noise_2d(const Cell_grid& grid, const std::vector<Vector3>& P, const std::vector<Vector3>& C,
                 const std::vector<Local_analysis>& analysis, const std::vector<Vector3>& fixed_points,
                 const std::vector<Vector3>& fixed_P, const std::vector<Vector3>& fixed_C, std::uint64_t seed)
-      : g_(grid), P_(P), C_(C), analysis_(analysis), fixed_P_(fixed_P), fixed_C_(fixed_C), seed_(seed),
-        status_(P.size(), live), local_(P.size(), 0), fixed_in_cell_(grid.cell_key.size()),
-        kept_in_cell_(grid.cell_key.size()) {
-    cell_of_sample_.resize(P.size());
+      : g_(grid), fixed_P_(fixed_P), fixed_C_(fixed_C), status_(grid.order.size(), live),
+        local_(grid.order.size(), 0), fixed_in_cell_(grid.cell_key.size()), kept_in_cell_(grid.cell_key.size()) {
+    const std::size_t n = g_.order.size();
+    P_.resize(n), C_.resize(n), importance_.resize(n), key_.resize(n), cell_of_slot_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = g_.order[k];
+      P_[k] = P[i], C_[k] = C[i], importance_[k] = analysis[i].importance;
+      key_[k] = splitmix64(seed ^ splitmix64(i));
+    }
     for (std::size_t c = 0; c + 1 < g_.cell_begin.size(); ++c)
-      for (std::size_t k = g_.cell_begin[c]; k < g_.cell_begin[c + 1]; ++k) cell_of_sample_[g_.order[k]] = std::uint32_t(c);
+      for (std::size_t k = g_.cell_begin[c]; k < g_.cell_begin[c + 1]; ++k) cell_of_slot_[k] = std::uint32_t(c);
     for (std::size_t f = 0; f < fixed_P_.size(); ++f)
       fixed_in_cell_[g_.cell_of_key.at(g_.key(fixed_points[f]))].push_back(std::uint32_t(f));
   }
@@ -456,11 +468,11 @@ class Blue_noise_2d {
     return true;
   }
 
-  // Kept samples in a deterministic order (cells in key order, random order inside a cell).
+  // Kept samples (original indices) in a deterministic order: cells in key order, random order inside.
   std::vector<std::size_t> kept() const {
     std::vector<std::size_t> out;
     for (std::size_t k = 0; k < g_.order.size(); ++k)
-      if (status_[g_.order[k]] == selected) out.push_back(g_.order[k]);
+      if (status_[k] == selected) out.push_back(g_.order[k]);
     return out;
   }
 
@@ -472,14 +484,14 @@ class Blue_noise_2d {
       if (nc < 0) continue;
       for (std::uint32_t fi : fixed_in_cell_[nc])
         if (!f(squared_distance_6d(p, cc, fixed_P_[fi], fixed_C_[fi]))) return;
-      for (std::uint32_t s : kept_in_cell_[nc])
-        if (!f(squared_distance_6d(p, cc, P_[s], C_[s]))) return;
+      for (std::uint32_t k : kept_in_cell_[nc])
+        if (!f(squared_distance_6d(p, cc, P_[k], C_[k]))) return;
     }
   }
 
-  bool conflicts_with_kept(std::size_t i) const {
+  bool conflicts_with_kept(std::size_t k) const {
     bool conflict = false;
-    for_each_kept_near(cell_of_sample_[i], P_[i], C_[i], [&](double d2) { return !(conflict = d2 < 1.0); });
+    for_each_kept_near(cell_of_slot_[k], P_[k], C_[k], [&](double d2) { return !(conflict = d2 < 1.0); });
     return conflict;
   }
 
@@ -490,12 +502,11 @@ class Blue_noise_2d {
   }
 
   void eliminate(std::uint32_t block) {
-    std::vector<std::size_t> members;
+    std::vector<std::size_t> members;  // slots
     for (std::uint32_t c : g_.block_cells[block])
       for (std::size_t k = g_.cell_begin[c]; k < g_.cell_begin[c + 1]; ++k) {
-        const std::size_t i = g_.order[k];
-        if (conflicts_with_kept(i)) status_[i] = eliminated;
-        else members.push_back(i);
+        if (conflicts_with_kept(k)) status_[k] = eliminated;
+        else members.push_back(k);
       }
     const std::size_t n = members.size();
     for (std::size_t a = 0; a < n; ++a) local_[members[a]] = std::uint32_t(a);
@@ -505,19 +516,18 @@ class Blue_noise_2d {
     std::vector<std::size_t> first(n + 1, 0);
     std::vector<Neighbor> nbrs;
     for (std::size_t a = 0; a < n; ++a) {
-      const std::size_t i = members[a];
-      const std::uint32_t c = cell_of_sample_[i];
-      for_each_kept_near(c, P_[i], C_[i], [&](double d2) {
+      const std::size_t k = members[a];
+      const std::uint32_t c = cell_of_slot_[k];
+      const Vector3 p = P_[k], cc = C_[k];
+      for_each_kept_near(c, p, cc, [&](double d2) {
         if (d2 < 4.0) w[a] += weight(d2);
         return true;
       });
       for (std::int32_t nc : g_.cell_neighbors[c]) {
         if (nc < 0 || g_.cell_block[nc] != block) continue;
-        for (std::size_t k = g_.cell_begin[nc]; k < g_.cell_begin[nc + 1]; ++k) {
-          const std::size_t j = g_.order[k];
-          if (j == i || status_[j] != live) continue;
-          const double d2 = squared_distance_6d(P_[i], C_[i], P_[j], C_[j]);
-          if (d2 >= 4.0) continue;
+        for (std::size_t j = g_.cell_begin[nc]; j < g_.cell_begin[nc + 1]; ++j) {
+          const double d2 = squared_distance_6d(p, cc, P_[j], C_[j]);
+          if (d2 >= 4.0 || j == k || status_[j] != live) continue;
           const double wt = weight(d2);
           nbrs.push_back({local_[j], float(wt), d2 < 1.0});
           w[a] += wt;
@@ -536,55 +546,58 @@ class Blue_noise_2d {
         return key < o.key;
       }
     };
-    std::priority_queue<Entry> heap;
+    std::vector<Entry> heap;
     auto push = [&](std::size_t a) {
-      heap.push({w[a], analysis_[members[a]].importance, splitmix64(seed_ ^ splitmix64(members[a])),
-                 std::uint32_t(a)});
+      heap.push_back({w[a], importance_[members[a]], key_[members[a]], std::uint32_t(a)});
+      std::push_heap(heap.begin(), heap.end());
     };
     for (std::size_t a = 0; a < n; ++a)
-      if (conflicts[a] > 0) push(a);
+      if (conflicts[a] > 0) heap.push_back({w[a], importance_[members[a]], key_[members[a]], std::uint32_t(a)});
+    std::make_heap(heap.begin(), heap.end());
+    // Weights only decrease, so an entry whose weight is out of date sits too high: it is re-queued with its
+    // current weight when it surfaces, instead of on every update.
     while (!heap.empty()) {
-      const Entry top = heap.top();
-      heap.pop();
+      std::pop_heap(heap.begin(), heap.end());
+      const Entry top = heap.back();
+      heap.pop_back();
       const std::size_t a = top.local;
-      const std::size_t i = members[a];
-      if (status_[i] != live || conflicts[a] == 0 || top.w != w[a]) continue;  // stale entry
-      status_[i] = eliminated;
+      if (status_[members[a]] != live || conflicts[a] == 0) continue;
+      if (top.w != w[a]) {
+        push(a);
+        continue;
+      }
+      status_[members[a]] = eliminated;
       for (std::size_t k = first[a]; k < first[a + 1]; ++k) {
         const Neighbor& nb = nbrs[k];
-        if (status_[members[nb.local]] != live) continue;
         w[nb.local] -= nb.weight;
         if (nb.conflict) --conflicts[nb.local];
-        if (conflicts[nb.local] > 0) push(nb.local);
       }
     }
-    for (std::size_t i : members)
-      if (status_[i] == live) {
-        status_[i] = selected;
-        kept_in_cell_[cell_of_sample_[i]].push_back(std::uint32_t(i));
+    for (std::size_t k : members)
+      if (status_[k] == live) {
+        status_[k] = selected;
+        kept_in_cell_[cell_of_slot_[k]].push_back(std::uint32_t(k));
       }
   }
 
   void fill(std::uint32_t block) {
     for (std::uint32_t c : g_.block_cells[block])
       for (std::size_t k = g_.cell_begin[c]; k < g_.cell_begin[c + 1]; ++k) {
-        const std::size_t i = g_.order[k];
-        if (status_[i] != eliminated || conflicts_with_kept(i)) continue;
-        status_[i] = selected;
-        kept_in_cell_[c].push_back(std::uint32_t(i));
+        if (status_[k] != eliminated || conflicts_with_kept(k)) continue;
+        status_[k] = selected;
+        kept_in_cell_[c].push_back(std::uint32_t(k));
       }
   }
 
   const Cell_grid& g_;
-  const std::vector<Vector3>& P_;
-  const std::vector<Vector3>& C_;
-  const std::vector<Local_analysis>& analysis_;
   const std::vector<Vector3>& fixed_P_;
   const std::vector<Vector3>& fixed_C_;
-  std::uint64_t seed_;
+  std::vector<Vector3> P_, C_;  // per slot: position / σ_p and centroid / σ_c
+  std::vector<double> importance_;
+  std::vector<std::uint64_t> key_;
   std::vector<std::uint8_t> status_;
-  std::vector<std::uint32_t> local_;  // per sample, its index in its block's elimination (blocks are disjoint)
-  std::vector<std::uint32_t> cell_of_sample_;
+  std::vector<std::uint32_t> local_;  // per slot, its index in its block's elimination (blocks are disjoint)
+  std::vector<std::uint32_t> cell_of_slot_;
   std::vector<std::vector<std::uint32_t>> fixed_in_cell_;
   std::vector<std::vector<std::uint32_t>> kept_in_cell_;  // written only by the block owning the cell
 };
@@ -639,23 +652,14 @@ Morphological_samples morphological_sample(const Morphological_samples& dense,
   // Per sample: the QEM feature test of its vicinity and its importance m(π).
   const Neighbor_search search(points);
   std::vector<Local_analysis> analysis(n);
-  const double r2 = o.feature_radius * o.feature_radius;
   bool ok = run_loop(parallel, n, [&](std::size_t b, std::size_t e) {
-    std::vector<std::size_t> nbrs;
-    std::vector<std::pair<double, std::size_t>> by_distance;
+    std::vector<std::size_t> nbrs, nearest;
+    std::vector<double> d2;
     for (std::size_t i = b; i < e; ++i) {
-      nbrs.clear();
-      by_distance.clear();
-      search.for_each_in_ball(points[i], o.feature_radius, [&](std::size_t j, double d2) {
-        if (d2 > r2) return;
-        nbrs.push_back(j);
-        if (j != i) by_distance.emplace_back(d2, j);
-      });
-      analysis[i] = analyse(i, nbrs, dense, o);
-      const std::size_t k = std::min(importance_neighbors, by_distance.size());
-      std::partial_sort(by_distance.begin(), by_distance.begin() + std::ptrdiff_t(k), by_distance.end());
-      std::vector<std::size_t> nearest(k);
-      for (std::size_t a = 0; a < k; ++a) nearest[a] = by_distance[a].second;
+      if (o.detect_features) analysis[i] = analyse(i, search, dense, o, nbrs);
+      search.k_nearest(points[i], importance_neighbors + 1, nearest, d2);
+      nearest.erase(std::remove(nearest.begin(), nearest.end(), i), nearest.end());
+      if (nearest.size() > importance_neighbors) nearest.resize(importance_neighbors);
       analysis[i].importance = importance(i, nearest, P, C);
     }
   }, stage(callback, 0.0, 0.45), 64);

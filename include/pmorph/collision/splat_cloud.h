@@ -1,0 +1,87 @@
+// pmorph: the engine form of a point cloud for the TLDI (positions, radii, an optional rigid motion), and
+// the CGAL-style adaptor that fills it from any point range with property maps.
+#ifndef PMORPH_COLLISION_SPLAT_CLOUD_H
+#define PMORPH_COLLISION_SPLAT_CLOUD_H
+
+#include <pmorph/error.h>
+#include <pmorph/named_parameters.h>
+#include <pmorph/point_cloud.h>
+
+#include <CGAL/boost/graph/named_params_helper.h>
+#include <CGAL/number_utils.h>
+
+#include <array>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+/// A global splat radius (all points): the paper's "globally uniform sampling density".
+PMORPH_ADD_NAMED_PARAMETER(splat_radius_t, splat_radius)
+/// A property map from the range's value type to a per-point radius (FT or double).
+PMORPH_ADD_NAMED_PARAMETER(splat_radius_map_t, splat_radius_map)
+/// k of the k-nearest-neighbour radius estimate (default 7, the paper's value).
+PMORPH_ADD_NAMED_PARAMETER(radius_neighbors_t, radius_neighbors)
+/// Factor of the k-th neighbour distance in the radius estimate (default 0.65, the paper's value).
+PMORPH_ADD_NAMED_PARAMETER(radius_scale_t, radius_scale)
+/// Multiplies every radius, however obtained (default 1): the "splat scale" of the paper's Table 3.
+PMORPH_ADD_NAMED_PARAMETER(splat_scale_t, splat_scale)
+
+namespace pmorph {
+
+/// \ingroup PkgPmorphRef
+/// A cloud as the TLDI rasterizer sees it. Radii: `radii` (one per point) when not empty, else `radius`.
+/// `transform` (row-major 3 x 4, [R | t]) is applied to the points while rasterizing, so that a rigidly
+/// moving cloud needs no copy per frame.
+struct Splat_cloud {
+  std::vector<Vector3> points;
+  std::vector<double> radii;
+  double radius = 0;
+  std::array<double, 12> transform{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+
+  /// Throws Input_error / Parameter_error when the radii are missing, negative, non-finite or mismatched.
+  void validate(const std::string& name) const;
+  void set_transform(const std::array<double, 16>& row_major_4x4);
+};
+
+/// Fills `radii` with knn_splat_radii(points, k, scale) (then multiplied by `splat_scale`).
+void estimate_radii(Splat_cloud& cloud, unsigned int k = 7, double scale = 0.65, double splat_scale = 1.0,
+                    bool parallel = true);
+
+namespace internal {
+
+/// Reads the points of any range through its point map (CGAL's helper: Point_set_3 works with no map) and
+/// the radius options of `np` (splat_radius, splat_radius_map, else k-nearest-neighbour estimate).
+template <typename ConcurrencyTag, typename PointRange, typename NP>
+Splat_cloud make_splat_cloud(const PointRange& points, const NP& np) {
+  using CGAL::parameters::choose_parameter;
+  using CGAL::parameters::get_parameter;
+  using Helper = CGAL::Point_set_processing_3_np_helper<PointRange, NP>;
+  const auto point_map = Helper::get_const_point_map(points, np);
+  Splat_cloud cloud;
+  for (const auto& element : points) {
+    const auto& p = get(point_map, element);
+    cloud.points.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+  }
+  const double splat_scale = choose_parameter(get_parameter(np, internal_np::splat_scale_t{}), 1.0);
+  if (!(splat_scale > 0)) throw Parameter_error("splat_scale: must be positive");
+  const double global = choose_parameter(get_parameter(np, internal_np::splat_radius_t{}), 0.0);
+  constexpr bool has_map = !CGAL::parameters::is_default_parameter<NP, internal_np::splat_radius_map_t>::value;
+  if (global != 0) {
+    if (!(global > 0)) throw Parameter_error("splat_radius: must be positive");
+    cloud.radius = global * splat_scale;
+  } else if constexpr (has_map) {
+    const auto radius_map = get_parameter(np, internal_np::splat_radius_map_t{});
+    for (const auto& element : points) cloud.radii.push_back(CGAL::to_double(get(radius_map, element)) * splat_scale);
+  } else {
+    const unsigned int k = choose_parameter(get_parameter(np, internal_np::radius_neighbors_t{}), 7u);
+    const double scale = choose_parameter(get_parameter(np, internal_np::radius_scale_t{}), 0.65);
+    if (!cloud.points.empty())
+      estimate_radii(cloud, k, scale, splat_scale, std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value);
+  }
+  return cloud;
+}
+
+}  // namespace internal
+}  // namespace pmorph
+
+#endif  // PMORPH_COLLISION_SPLAT_CLOUD_H

@@ -1,0 +1,343 @@
+// TLDI construction and collision checked against analytic spheres and exact mesh intersection.
+#include "test_data.h"
+
+#include <pmorph/collision/collide.h>
+#include <pmorph/collision/tldi.h>
+#include <pmorph/error.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Point_set_3.h>
+#include <CGAL/Polygon_mesh_processing/intersection.h>
+#include <CGAL/Polygon_mesh_processing/transform.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Aff_transformation_3.h>
+#include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace {
+
+using pmorph::Vector3;
+using Kernel = CGAL::Epick;
+using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+pmorph::Splat_cloud sphere(const Vector3& centre, double radius, std::size_t n) {
+  pmorph::Splat_cloud cloud;
+  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double y = 1.0 - 2.0 * (double(i) + 0.5) / double(n);
+    const double r = std::sqrt(1.0 - y * y);
+    cloud.points.push_back(centre + radius * Vector3(std::cos(golden * double(i)) * r, y, std::sin(golden * double(i)) * r));
+  }
+  pmorph::estimate_radii(cloud);
+  return cloud;
+}
+
+pmorph::Camera camera(int resolution) {
+  pmorph::Camera c;  // the paper's: eye (0,0,4) towards the origin, fov 90, near 1, far 6
+  c.width = c.height = resolution;
+  return c;
+}
+
+// Two spheres on the view axis, A in front: A's back pole and B's front pole are `gap` apart on the central
+// ray (an odd resolution puts a pixel centre on it).
+TEST(TldiCollision, SpheresOnTheViewAxisCollideExactlyBelowTheCompressedThickness) {
+  const double R = 0.5;
+  const int res = 511, c = 255;
+  const pmorph::Splat_cloud a0 = sphere(Vector3(0, 0, R), R, 80000), b0 = sphere(Vector3(0, 0, -R), R, 80000);
+  const pmorph::Tldi ta = pmorph::build_tldi(a0, camera(res)), tb = pmorph::build_tldi(b0, camera(res));
+  ASSERT_EQ(ta.number_of_layers(c, c), 2u);
+  ASSERT_EQ(tb.number_of_layers(c, c), 2u);
+  for (double rho : {1.0, 0.05}) {
+    for (double fraction : {-2.0, 0.0, 0.5, 2.0, 6.0}) {
+      // The tolerance is rho times the sum of the two facing layers' half thicknesses, read off the TLDIs.
+      const double tolerance = rho * (ta.layer(c, c, 1).half_thickness + tb.layer(c, c, 0).half_thickness);
+      // Precision: the poles' sag over the lateral reach of the splats that cover the central pixel.
+      const double reach = std::max(a0.radii[0], 0.5 / (res / 2.0 / 3.0));
+      const double precision = 2 * reach * reach / (2 * R) + 1e-5;
+      ASSERT_LT(2 * precision, 0.5 * tolerance);
+      const double gap = fraction * tolerance;
+      pmorph::Splat_cloud a = a0, b = b0;
+      a.transform[11] = gap / 2;
+      b.transform[11] = -gap / 2;
+      pmorph::Collision_options options;
+      options.compression_factor = rho;
+      const pmorph::Collision_result result = pmorph::collide(a, b, camera(res), options);
+      EXPECT_EQ(result.collides, gap < tolerance) << "rho " << rho << " gap " << gap << " tolerance " << tolerance;
+      ASSERT_TRUE(result.distance.has_value());
+      if (!result.collides) {
+        EXPECT_NEAR(*result.distance, gap - tolerance, precision) << "rho " << rho << " gap " << gap;
+      } else {
+        EXPECT_EQ(*result.distance, 0.0);
+        EXPECT_FALSE(result.colliding_pixels.empty());
+      }
+    }
+  }
+}
+
+TEST(TldiCollision, DistanceAlongObliqueRaysUsesTheRayLength) {
+  // Two parallel planes facing the camera, off-axis: the depth gap h along a ray at angle t is h / cos t.
+  pmorph::Splat_cloud a, b;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) {
+      a.points.emplace_back(1.0 + 0.01 * i, 1.0 + 0.01 * j, 0.2);
+      b.points.emplace_back(1.0 + 0.01 * i, 1.0 + 0.01 * j, 0.0);
+    }
+  a.radius = b.radius = 0.012;
+  const pmorph::Collision_result result = pmorph::collide(a, b, camera(128));
+  ASSERT_FALSE(result.collides);
+  ASSERT_TRUE(result.distance.has_value());
+  // The smallest ray length factor over the planes' pixels is at the corner nearest the axis.
+  const double depth_gap = 0.2 - 0.05 * 2 * 0.012;
+  const double corner = std::sqrt(1 + 2 * std::pow(1.0 / 3.8, 2));
+  EXPECT_GT(*result.distance, depth_gap);
+  EXPECT_NEAR(*result.distance, depth_gap * corner, 0.01 * depth_gap);
+}
+
+TEST(Tldi, NestedSpheresGiveTwoLayersPerShell) {
+  const std::vector<double> radii{0.3, 0.6, 0.9};
+  pmorph::Splat_cloud nested;
+  for (double r : radii) {
+    pmorph::Splat_cloud shell = sphere(Vector3::Zero(), r, std::size_t(60000 * r * r));
+    nested.points.insert(nested.points.end(), shell.points.begin(), shell.points.end());
+    nested.radii.insert(nested.radii.end(), shell.radii.begin(), shell.radii.end());
+  }
+  const int res = 255, c = 127;
+  const pmorph::Tldi tldi = pmorph::build_tldi(nested, camera(res));
+  // Pixels whose rays pass (well) inside k shells have 2k layers.
+  pmorph::Camera_view view(camera(res));
+  for (int i = c; i < res; ++i) {
+    const double t = ((i + 0.5) / res * 2 - 1);  // tan of the ray's angle (fov 90)
+    const double miss = 4.0 * t / std::sqrt(1 + t * t);  // distance of the ray to the centre
+    int shells = 0;
+    bool near_silhouette = false;
+    for (double r : radii) {
+      shells += miss < r;
+      near_silhouette |= std::abs(miss - r) < 0.05;
+    }
+    if (near_silhouette) continue;
+    EXPECT_EQ(tldi.number_of_layers(i, c), std::size_t(2 * shells)) << "column " << i;
+  }
+  // Layer centres at the centre pixel: 4 -+ r along the axis.
+  ASSERT_EQ(tldi.number_of_layers(c, c), 6u);
+  const double expected[6] = {3.1, 3.4, 3.7, 4.3, 4.6, 4.9};
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(tldi.layer(c, c, k).centre, expected[k], 2e-3);
+  EXPECT_EQ(tldi.max_layers(), 6u);
+  // On demand: only the first two layers.
+  EXPECT_EQ(pmorph::build_tldi(nested, camera(res), 2).number_of_layers(c, c), 2u);
+  // Bit-identical with one thread.
+  const pmorph::Tldi sequential = pmorph::build_tldi(nested, camera(res), std::size_t(-1), false);
+  ASSERT_EQ(sequential.total_layers(), tldi.total_layers());
+  for (int j = 0; j < res; j += 7)
+    for (int i = 0; i < res; ++i)
+      for (std::size_t k = 0; k < tldi.number_of_layers(i, j); ++k) {
+        ASSERT_EQ(tldi.layer(i, j, k).centre, sequential.layer(i, j, k).centre);
+        ASSERT_EQ(tldi.layer(i, j, k).half_thickness, sequential.layer(i, j, k).half_thickness);
+      }
+}
+
+TEST(Tldi, StackLongerThan128SegmentsIsSplit) {
+  // Points on the view axis 0.25 r apart from depth 3 to 5: one contiguous stack 2 / (2 r) = 500 segments
+  // deep, so the 128-bit array splits it into ceil(500 / 128) = 4 contiguous layers.
+  pmorph::Splat_cloud line;
+  const double r = 0.002;
+  for (double z = 1.0; z >= -1.0 - 1e-12; z -= 0.25 * r) line.points.emplace_back(0, 0, z);
+  line.radius = r;
+  const pmorph::Tldi tldi = pmorph::build_tldi(line, camera(63));
+  ASSERT_EQ(tldi.number_of_layers(31, 31), 4u);
+  // Blending: the near depth is the mean near depth of the 9 cylinders overlapping the front one (offsets
+  // 0, r/4, ..., 2r behind 3 - r), i.e. 3; symmetrically the far depth is 5.
+  EXPECT_NEAR(tldi.layer(31, 31, 0).near_depth(), 3.0, 1e-5);
+  EXPECT_NEAR(tldi.layer(31, 31, 3).far_depth(), 5.0, 1e-5);
+  for (std::size_t k = 0; k + 1 < 4; ++k)  // consecutive and non-overlapping (up to blending)
+    EXPECT_NEAR(tldi.layer(31, 31, k).far_depth(), tldi.layer(31, 31, k + 1).near_depth(), 4 * r);
+}
+
+TEST(TldiCollision, EarlyRejectionAgreesWithTheFullTest) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> offset(-1.2, 1.2);
+  const pmorph::Splat_cloud a0 = sphere(Vector3::Zero(), 0.5, 8000), b0 = sphere(Vector3::Zero(), 0.35, 5000);
+  std::size_t decided = 0, collisions = 0;
+  for (int pose = 0; pose < 80; ++pose) {
+    pmorph::Splat_cloud b = b0;
+    b.transform[3] = offset(random);
+    b.transform[7] = offset(random);
+    b.transform[11] = offset(random);
+    pmorph::Collision_options with, without;
+    without.early_rejection = false;
+    const pmorph::Collision_result early = pmorph::collide(a0, b, camera(128), with);
+    const pmorph::Collision_result full = pmorph::collide(a0, b, camera(128), without);
+    EXPECT_EQ(early.collides, full.collides) << "pose " << pose;
+    EXPECT_EQ(early.colliding_pixels, full.colliding_pixels) << "pose " << pose;
+    ASSERT_EQ(early.distance.has_value(), full.distance.has_value());
+    if (early.distance) {
+      EXPECT_EQ(*early.distance, *full.distance);
+    }
+    decided += early.early_decided_pixels;
+    collisions += full.collides;
+  }
+  EXPECT_GT(decided, 0u);
+  EXPECT_GT(collisions, 5u);
+  EXPECT_LT(collisions, 75u);
+}
+
+TEST(TldiCollision, SeveralSmallCloudsAgainstALargeOneInOnePass) {
+  const pmorph::Splat_cloud large = sphere(Vector3::Zero(), 1.0, 30000);
+  std::vector<pmorph::Splat_cloud> small{sphere(Vector3(-1.6, 0, 0), 0.3, 3000),  // apart
+                                         sphere(Vector3(0.9, 0.3, 0.3), 0.3, 3000),  // crossing the surface
+                                         sphere(Vector3(0, 1.2, 0.2), 0.15, 2000),  // apart
+                                         sphere(Vector3(0.1, -0.9, 0.4), 0.25, 3000)};  // crossing
+  const pmorph::Collision_result result = pmorph::collide_many(large, small, camera(200));
+  ASSERT_EQ(result.colliding_parts.size(), 4u);
+  EXPECT_FALSE(result.colliding_parts[0]);
+  EXPECT_TRUE(result.colliding_parts[1]);
+  EXPECT_FALSE(result.colliding_parts[2]);
+  EXPECT_TRUE(result.colliding_parts[3]);
+  EXPECT_TRUE(result.collides);
+  for (std::size_t k = 0; k < small.size(); ++k)
+    EXPECT_EQ(pmorph::collide(large, small[k], camera(200)).collides, bool(result.colliding_parts[k])) << k;
+}
+
+TEST(TldiCollision, PointSet3ThroughTheCgalStyleEntry) {
+  CGAL::Point_set_3<Kernel::Point_3> a, b;
+  for (const Vector3& p : sphere(Vector3(0.45, 0, 0), 0.5, 4000).points) a.insert(Kernel::Point_3(p.x(), p.y(), p.z()));
+  for (const Vector3& p : sphere(Vector3(-0.45, 0, 0), 0.5, 4000).points) b.insert(Kernel::Point_3(p.x(), p.y(), p.z()));
+  const pmorph::Collision_result result = pmorph::collide(a, b, camera(128));
+  EXPECT_TRUE(result.collides);
+  const pmorph::Tldi tldi = pmorph::build_tldi(a, camera(128), pmorph::parameters::splat_radius(0.02));
+  EXPECT_EQ(tldi.points_drawn(), a.size());
+  EXPECT_EQ(tldi.number_of_layers(71, 64), 2u);  // the ray through x = 0.45 crosses the sphere twice
+}
+
+TEST(TldiCollision, BadInputGivesClearErrorsOrDocumentedResults) {
+  const pmorph::Splat_cloud a = sphere(Vector3::Zero(), 0.5, 2000);
+  pmorph::Splat_cloud empty;
+  pmorph::Collision_result result = pmorph::collide(a, empty, camera(64));
+  EXPECT_FALSE(result.collides);
+  EXPECT_FALSE(result.distance.has_value());
+  pmorph::Splat_cloud behind = a;  // behind the camera (z = 6 > eye at 4): culled
+  behind.transform[11] = 6.0;
+  result = pmorph::collide(a, behind, camera(64));
+  EXPECT_FALSE(result.collides);
+  EXPECT_EQ(result.points_drawn_b, 0u);
+  pmorph::Splat_cloud outside = a;  // beside the frustum
+  outside.transform[3] = 20.0;
+  EXPECT_FALSE(pmorph::collide(a, outside, camera(64)).collides);
+  EXPECT_EQ(pmorph::collide(a, outside, camera(64)).shared_pixels, 0u);
+
+  EXPECT_THROW(pmorph::collide(a, a, camera(0)), pmorph::Parameter_error);
+  pmorph::Camera degenerate = camera(64);
+  degenerate.centre = degenerate.eye;
+  EXPECT_THROW(pmorph::collide(a, a, degenerate), pmorph::Parameter_error);
+  pmorph::Collision_options negative;
+  negative.compression_factor = -1;
+  EXPECT_THROW(pmorph::collide(a, a, camera(64), negative), pmorph::Parameter_error);
+  pmorph::Splat_cloud no_radius = a;
+  no_radius.radii.clear();
+  EXPECT_THROW(pmorph::collide(a, no_radius, camera(64)), pmorph::Parameter_error);
+  pmorph::Splat_cloud mismatched = a;
+  mismatched.radii.pop_back();
+  EXPECT_THROW(pmorph::build_tldi(mismatched, camera(64)), pmorph::Input_error);
+  pmorph::Splat_cloud nan = a;
+  nan.points[3].x() = std::nan("");
+  EXPECT_THROW(pmorph::build_tldi(nan, camera(64)), pmorph::Input_error);
+}
+
+// ----- Against exact mesh collision: random poses of two small meshes, as in the paper's benchmark. -----
+
+Mesh normalized_mesh(const std::string& path) {
+  Mesh mesh;
+  EXPECT_TRUE(CGAL::IO::read_polygon_mesh(path, mesh)) << path;
+  CGAL::Bbox_3 box = PMP::bbox(mesh);
+  const double cx = (box.xmin() + box.xmax()) / 2, cy = (box.ymin() + box.ymax()) / 2, cz = (box.zmin() + box.zmax()) / 2;
+  const double s = 2.0 / std::max({box.xmax() - box.xmin(), box.ymax() - box.ymin(), box.zmax() - box.zmin()});
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    mesh.point(v) = Kernel::Point_3((p.x() - cx) * s, (p.y() - cy) * s, (p.z() - cz) * s);
+  }
+  return mesh;
+}
+
+pmorph::Splat_cloud sample(const Mesh& mesh, std::size_t n, std::mt19937& random) {
+  std::vector<Mesh::Face_index> faces(mesh.faces().begin(), mesh.faces().end());
+  std::vector<double> cumulative;
+  double total = 0;
+  for (auto f : faces) {
+    auto h = mesh.halfedge(f);
+    total += std::sqrt(CGAL::squared_area(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                          mesh.point(mesh.target(mesh.next(h)))));
+    cumulative.push_back(total);
+  }
+  std::uniform_real_distribution<double> unit(0, 1);
+  pmorph::Splat_cloud cloud;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto f = faces[std::lower_bound(cumulative.begin(), cumulative.end(), unit(random) * total) - cumulative.begin()];
+    auto h = mesh.halfedge(f);
+    const auto &p = mesh.point(mesh.source(h)), &q = mesh.point(mesh.target(h)), &r = mesh.point(mesh.target(mesh.next(h)));
+    double u = unit(random), v = unit(random);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    cloud.points.emplace_back(p.x() + u * (q.x() - p.x()) + v * (r.x() - p.x()), p.y() + u * (q.y() - p.y()) + v * (r.y() - p.y()),
+                              p.z() + u * (q.z() - p.z()) + v * (r.z() - p.z()));
+  }
+  pmorph::estimate_radii(cloud);
+  return cloud;
+}
+
+TEST(TldiCollision, RandomPosesOfSampledMeshesAgreeWithExactMeshIntersection) {
+  PMORPH_REQUIRE_CGAL_DATA(path_a, "meshes/elephant.off");
+  PMORPH_REQUIRE_CGAL_DATA(path_b, "meshes/knot1.off");
+  std::mt19937 random(2014);
+  const Mesh mesh_a = normalized_mesh(path_a), mesh_b = normalized_mesh(path_b);
+  const pmorph::Splat_cloud a = sample(mesh_a, 30000, random), b0 = sample(mesh_b, 30000, random);
+  const CGAL::Side_of_triangle_mesh<Mesh, Kernel> inside_a(mesh_a);
+  std::uniform_real_distribution<double> angle(0, 2 * 3.14159265358979323846), distance(0.0, 2.6);
+  int poses = 300, positives = 0;
+  int false_negatives[2] = {0, 0}, false_positives[2] = {0, 0};  // surfaces only (the paper), solid
+  for (int pose = 0; pose < poses; ++pose) {
+    const double ty = angle(random), tz = angle(random), dx = distance(random);
+    // B rotated about y then z, then moved along +x (the paper's protocol).
+    const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(tz, Vector3::UnitZ()) * Eigen::AngleAxisd(ty, Vector3::UnitY())).toRotationMatrix();
+    pmorph::Splat_cloud b = b0;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) b.transform[4 * r + c] = rotation(r, c);
+      b.transform[4 * r + 3] = r == 0 ? dx : 0;
+    }
+    Mesh mesh_b_posed = mesh_b;
+    PMP::transform(Kernel::Aff_transformation_3(rotation(0, 0), rotation(0, 1), rotation(0, 2), dx, rotation(1, 0),
+                                                rotation(1, 1), rotation(1, 2), 0, rotation(2, 0), rotation(2, 1),
+                                                rotation(2, 2), 0),
+                   mesh_b_posed);
+    const CGAL::Side_of_triangle_mesh<Mesh, Kernel> inside_b(mesh_b_posed);
+    const bool truth = PMP::do_intersect(mesh_a, mesh_b_posed) ||
+                       inside_a(mesh_b_posed.point(*mesh_b_posed.vertices().begin())) == CGAL::ON_BOUNDED_SIDE ||
+                       inside_b(mesh_a.point(*mesh_a.vertices().begin())) == CGAL::ON_BOUNDED_SIDE;
+    for (int solid = 0; solid < 2; ++solid) {
+      pmorph::Collision_options options;
+      options.all_colliding_pixels = false;
+      options.solid = solid;
+      const bool tldi = pmorph::collide(a, b, camera(256), options).collides;
+      false_negatives[solid] += truth && !tldi;
+      false_positives[solid] += tldi && !truth;
+    }
+    positives += truth;
+  }
+  double error[2];
+  for (int solid = 0; solid < 2; ++solid) {
+    error[solid] = double(false_negatives[solid] + false_positives[solid]) / poses;
+    std::cout << "[ mesh poses ] " << (solid ? "solid:   " : "surfaces:") << poses << " poses, " << positives
+              << " colliding, " << false_negatives[solid] << " false negatives, " << false_positives[solid]
+              << " false positives (error rate " << 100 * error[solid] << " %)\n";
+  }
+  EXPECT_GT(positives, 30);
+  EXPECT_LT(positives, poses - 30);
+  EXPECT_LE(error[0], 0.04);
+  EXPECT_LE(error[1], 0.02);
+}
+
+}  // namespace

@@ -1,0 +1,127 @@
+// `pmorph collide A B`: TLDI collision and view-direction separation of two clouds (or sampled meshes).
+#include "camera_options.h"
+#include "cli.h"
+#include "io_options.h"
+
+#include <pmorph/collision/collide.h>
+#include <pmorph/render/render_points.h>
+#include <pmorph/render/splat_radii.h>
+
+#include <iostream>
+
+namespace pmorph::cli {
+namespace {
+
+struct Collide_command_options {
+  std::string a, b, transform_a, transform_b, radius = "auto", png;
+  double rho = 0.05;
+  bool solid = false, no_early_rejection = false;
+  Camera_options camera;
+  Input_options in;
+};
+
+/// Applies a row-major 4 x 4 affine matrix to points and (by its linear part, renormalized) to normals.
+void apply(Oriented_point_cloud& cloud, const std::string& text, const std::string& option) {
+  if (text.empty()) return;
+  const std::vector<double> m = parse_numbers(text, 16, option);
+  if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1)
+    throw Usage_error(option + ": the last row must be 0,0,0,1 (affine transforms only)");
+  Eigen::Matrix3d linear;
+  linear << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
+  const Vector3 t(m[3], m[7], m[11]);
+  if (std::abs(linear.determinant()) < 1e-300) throw Usage_error(option + ": the matrix is singular");
+  const Eigen::Matrix3d normal_matrix = linear.inverse().transpose();
+  for (Vector3& p : cloud.points) p = linear * p + t;
+  for (Vector3& n : cloud.normals) n = (normal_matrix * n).normalized();
+}
+
+const bool registered = register_command(
+    {"collide", "Collision and separation distance of two point clouds through their TLDIs",
+     [](CLI::App& sub, Context&) {
+       auto options = std::make_shared<Collide_command_options>();
+       sub.add_option("a", options->a, "First point cloud or mesh")->required();
+       sub.add_option("b", options->b, "Second point cloud or mesh")->required();
+       sub.add_option("--transform-a", options->transform_a, "Row-major 4x4 matrix applied to A (16 numbers)");
+       sub.add_option("--transform-b", options->transform_b, "Row-major 4x4 matrix applied to B (16 numbers)");
+       sub.add_option("--rho", options->rho, "Thickness compression factor (Sec. 6.1)")->capture_default_str();
+       sub.add_option("--radius", options->radius,
+                      "Splat radius: auto (0.65 x distance to the 7th neighbour), a length, or % of the diagonal")
+           ->capture_default_str();
+       sub.add_option("--png", options->png, "Also render both clouds, colliding pixels in red");
+       sub.add_flag("--solid", options->solid, "Closed clouds bound solids: containment counts as collision");
+       sub.add_flag("--no-early-rejection", options->no_early_rejection, "Skip the early rejection test");
+       add_camera_options(sub, options->camera, false, 1024);
+       add_input_options(sub, options->in);
+       return std::function<int(Context&)>([options](Context& ctx) {
+         if (!options->png.empty() && (options->png.size() < 4 || options->png.substr(options->png.size() - 4) != ".png"))
+           throw Usage_error("--png: the output must be a .png file");
+         if (!(options->rho >= 0)) throw Usage_error("--rho: must be >= 0");
+         options->in.estimate_normals = !options->png.empty();
+         Oriented_point_cloud a = load_points(ctx, options->a, options->in, "input_a");
+         Oriented_point_cloud b = load_points(ctx, options->b, options->in, "input_b");
+         apply(a, options->transform_a, "--transform-a");
+         apply(b, options->transform_b, "--transform-b");
+         Vector3 lo, hi;
+         bounding_box({&a, &b}, lo, hi);
+         Camera fallback;  // the paper's benchmark camera
+         fallback.width = fallback.height = options->camera.resolution;
+         const Camera camera = make_camera(options->camera, lo, hi, fallback);
+
+         Splat_cloud sa, sb;
+         sa.points = a.points;
+         sb.points = b.points;
+         if (options->radius == "auto") {
+           if (!a.empty()) estimate_radii(sa);
+           if (!b.empty()) estimate_radii(sb);
+         } else {
+           sa.radius = sb.radius = parse_size(options->radius, "--radius").resolve((hi - lo).norm());
+         }
+         Collision_options collision;
+         collision.compression_factor = options->rho;
+         collision.solid = options->solid;
+         collision.early_rejection = !options->no_early_rejection;
+         const Collision_result result = collide(sa, sb, camera, collision);
+
+         ctx.report["collision"] = result.collides;
+         ctx.report["distance"] = result.distance ? nlohmann::json(*result.distance) : nlohmann::json(nullptr);
+         ctx.report["build_ms"] = result.build_ms;
+         ctx.report["query_ms"] = result.query_ms;
+         ctx.report["layers_a"] = result.layers_a;
+         ctx.report["layers_b"] = result.layers_b;
+         ctx.report["colliding_pixels"] = result.colliding_pixels.size();
+         ctx.report["shared_pixels"] = result.shared_pixels;
+         ctx.report["points_drawn_a"] = result.points_drawn_a;
+         ctx.report["points_drawn_b"] = result.points_drawn_b;
+         ctx.report["camera"] = camera_json(camera);
+         ctx.report["rho"] = options->rho;
+         if (result.points_drawn_a == 0 || result.points_drawn_b == 0)
+           ctx.warn("a cloud has no point inside the camera's depth range [near, far]: nothing to compare");
+
+         if (!options->png.empty()) {
+           Render_options render;
+           render.highlight_pixels.assign(std::size_t(camera.width) * camera.height, 0);
+           for (std::uint32_t p : result.colliding_pixels) render.highlight_pixels[p] = 1;
+           std::vector<Render_cloud> items(2);
+           items[0].cloud = &a;
+           items[0].radii = sa.radii;
+           items[0].radius = sa.radius;
+           items[1].cloud = &b;
+           items[1].radii = sb.radii;
+           items[1].radius = sb.radius;
+           items[1].colour = Rgb{235, 170, 60};
+           write_png(options->png, render_points(items, camera, render));
+           ctx.report["png"] = options->png;
+         }
+         if (!ctx.json) {
+           std::cout << "collision: " << (result.collides ? "yes" : "no") << '\n';
+           if (result.distance && !result.collides) std::cout << "distance: " << *result.distance << '\n';
+           if (!result.distance) std::cout << "distance: undefined (no pixel sees both clouds)\n";
+           std::cout << "build: " << result.build_ms << " ms, query: " << result.query_ms << " ms, layers: "
+                     << result.layers_a << " / " << result.layers_b << '\n';
+         }
+         return 0;
+       });
+     }});
+
+}  // namespace
+}  // namespace pmorph::cli

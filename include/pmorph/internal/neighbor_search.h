@@ -48,6 +48,14 @@ class Neighbor_search {
   /// Point `index` in the original indexing.
   const Vector3& point(std::size_t index) const { return points_[slot_of_[index]]; }
 
+  /// The grid's own order ("slots", 0 .. size()-1: cell by cell). Callers that keep per-point data copied in
+  /// slot order read it contiguously with the points, which matters for cache misses on large clouds.
+  template <typename F>
+  void for_each_slot_in_ball(const Vector3& center, double radius, F&& f) const;  // f(slot, squared_distance)
+  std::size_t slot_of(std::size_t index) const { return slot_of_[index]; }
+  std::size_t index_of_slot(std::size_t slot) const { return index_[slot]; }
+  const Vector3& slot_point(std::size_t slot) const { return points_[slot]; }
+
  private:
   void layout(const std::vector<Vector3>& points, double cell_size);
   std::int64_t clamped_cell(double local, int axis) const {
@@ -70,6 +78,11 @@ class Neighbor_search {
 
 template <typename F>
 void Neighbor_search::for_each_in_ball(const Vector3& center, double radius, F&& f) const {
+  for_each_slot_in_ball(center, radius, [&](std::size_t s, double d2) { f(std::size_t(index_[s]), d2); });
+}
+
+template <typename F>
+void Neighbor_search::for_each_slot_in_ball(const Vector3& center, double radius, F&& f) const {
   if (points_.empty() || !(radius >= 0)) return;
   const double r2 = radius * radius;
   // Cells are selected with a slightly widened radius so that rounding in the cell coordinates never
@@ -102,7 +115,7 @@ void Neighbor_search::for_each_in_ball(const Vector3& center, double radius, F&&
       const std::uint32_t b = cell_start_[row + std::size_t(x0)], e = cell_start_[row + std::size_t(x1) + 1];
       for (std::uint32_t s = b; s < e; ++s) {
         const double d2 = (points_[s] - center).squaredNorm();
-        if (d2 <= r2) f(std::size_t(index_[s]), d2);
+        if (d2 <= r2) f(std::size_t(s), d2);
       }
     }
   }

@@ -38,26 +38,33 @@ class Pss_samples {
   /// Global support, or the mean of the per-point radii.
   double support() const { return support_; }
 
-  /// Calls f(i, q, kernel) for every sample i whose kernel reaches x, with q = p_i - x (the fit frame is
-  /// centred on x: large coordinates cancel here, once) and the kernel value at x (phi > 0).
+  /// Calls f(slot, q, kernel) for every sample whose kernel reaches x, with q = p - x (the fit frame is
+  /// centred on x: large coordinates cancel here, once) and the kernel value at x (phi > 0). `slot` indexes
+  /// the grid order: read the sample's data with normal(slot) and radius(slot), stored in that order so the
+  /// scan stays contiguous in memory.
   template <typename F>
   void for_each_neighbor(const Vector3& x, F&& f) const {
-    if (radii_.empty()) {
-      grid_.for_each_in_ball(x, support_, [&](std::size_t i, double d2) {
+    if (inv_radius2_.empty()) {
+      grid_.for_each_slot_in_ball(x, support_, [&](std::size_t s, double d2) {
         const Kernel_value k = kernel(d2, inv_support2_);
-        if (k.phi > 0) f(i, Vector3(cloud_.points[i] - x), k);
+        if (k.phi > 0) f(s, Vector3(grid_.slot_point(s) - x), k);
       });
     } else {
-      grid_.for_each_in_ball(x, max_radius_, [&](std::size_t i, double d2) {
-        const Kernel_value k = kernel(d2, inv_radius2_[i]);
-        if (k.phi > 0) f(i, Vector3(cloud_.points[i] - x), k);
+      grid_.for_each_slot_in_ball(x, max_radius_, [&](std::size_t s, double d2) {
+        const Kernel_value k = kernel(d2, inv_radius2_[s]);
+        if (k.phi > 0) f(s, Vector3(grid_.slot_point(s) - x), k);
       });
     }
   }
-  /// Support of sample i.
-  double radius(std::size_t i) const { return radii_.empty() ? support_ : radii_[i]; }
-  bool has_per_point_radii() const { return !radii_.empty(); }
+  const Vector3& normal(std::size_t slot) const { return normals_[slot]; }
+  const Vector3& slot_point(std::size_t slot) const { return grid_.slot_point(slot); }
+  /// Support of the sample in `slot`.
+  double radius(std::size_t slot) const { return inv_radius2_.empty() ? support_ : radii_[slot]; }
+  bool has_per_point_radii() const { return !inv_radius2_.empty(); }
   bool is_defined_at(const Vector3& x) const;
+  /// Slot of the sample nearest to x among those whose kernel reaches x (size() when none). With per-point
+  /// radii, "nearest" is the highest kernel value.
+  std::size_t nearest_in_reach(const Vector3& x) const;
   /// Where no kernel reaches x, the implicit value and gradient continue as those of the nearest sample's
   /// tangent plane, so that value() has a meaningful sign everywhere (inside/outside far from the samples).
   struct Plane_value {
@@ -70,7 +77,8 @@ class Pss_samples {
   Oriented_point_cloud cloud_;
   Pss_parameters parameters_;
   Neighbor_search grid_;
-  std::vector<double> radii_;         // empty with a global support
+  std::vector<Vector3> normals_;      // unit normals, in grid slot order
+  std::vector<double> radii_;         // per-point supports in slot order (empty with a global support)
   std::vector<double> inv_radius2_;
   double support_ = 0, inv_support2_ = 0, max_radius_ = 0;
 };
@@ -91,18 +99,30 @@ struct Pss_step {
 /// iterated Eq. 5, as Ponca does), until the step is below tolerance x local support. MeshLab instead
 /// projects the original query onto the primitive fitted at the current iterate; both stop on the
 /// stationary set P(x) = x, and moving the point lets the neighbourhood follow it.
+///
+/// The iteration starts from the projection of x onto the tangent plane of the nearest sample in reach.
+/// Started at x itself, a query near the border of the kernel support sees a handful of samples with tiny
+/// weights; the primitive fitted to them can pass through x, which is then a (spurious) stationary point
+/// far off the surface, and elsewhere there the iteration converges slowly. On the benchmark input (queries
+/// 0.01 off a sphere, support 0.011) this is the difference between a few % and no stray projection.
 template <typename StepFunction>
-Surface_projection iterate_projection(const Vector3& x0, const Pss_parameters& parameters, StepFunction&& step) {
+Surface_projection iterate_projection(const Pss_samples& samples, const Vector3& x0, StepFunction&& step) {
+  const Pss_parameters& parameters = samples.parameters();
   Surface_projection result;
   result.point = x0;
-  Vector3 x = x0;
+  const std::size_t nearest = samples.nearest_in_reach(x0);
+  if (nearest == samples.cloud().size()) {
+    result.status = Projection_status::too_far;  // no sample in reach: the surface is undefined here
+    return result;
+  }
+  const Vector3& n = samples.normal(nearest);
+  Vector3 x = x0 - (x0 - samples.slot_point(nearest)).dot(n) * n;
   const int budget = parameters.max_iterations > 0 ? parameters.max_iterations : 1;
   for (int it = 1; it <= budget; ++it) {
     const Pss_step s = step(x);
     result.iterations = it;
-    if (!s.defined) {
-      // Nothing in reach: the surface is undefined here (on the first fit), or the iterate left the data.
-      result.status = it == 1 ? Projection_status::too_far : Projection_status::not_converged;
+    if (!s.defined) {  // the iterate left the data, or a degenerate fit
+      result.status = Projection_status::unstable;
       return result;
     }
     x -= s.distance * s.direction;

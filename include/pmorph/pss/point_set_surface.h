@@ -16,6 +16,7 @@ enum class Projection_status {
   converged,      ///< reached the stationary set within the tolerance
   too_far,        ///< no sample within the kernel support: the surface is undefined there
   not_converged,  ///< the iteration budget ran out (the last iterate is returned)
+  unstable,       ///< a later fit degenerated (no sample left in reach, normals cancelling out): Ponca's UNSTABLE
 };
 
 /// Result of projecting one point.
@@ -66,7 +67,7 @@ class Point_set_surface {
   virtual Vector3 gradient(const Vector3& x) const = 0;
   /// Iterated projection onto the stationary set: x <- x - d(x) g(x), refitting at the moved point, until
   /// |d| <= tolerance x local support (converged), or max_iterations (not_converged); too_far when no
-  /// sample is within reach of x.
+  /// sample is within reach of x, unstable when a fit along the way degenerated.
   virtual Surface_projection project(const Vector3& x) const = 0;
   /// value(x) < 0 (far from the samples: behind the nearest sample's tangent plane).
   virtual bool is_inside(const Vector3& x) const = 0;

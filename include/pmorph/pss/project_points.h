@@ -4,6 +4,7 @@
 
 #include <pmorph/error.h>
 #include <pmorph/internal/parallel.h>
+#include <pmorph/internal/spatial_order.h>
 #include <pmorph/named_parameters.h>
 #include <pmorph/pss/point_set_surface.h>
 
@@ -29,18 +30,27 @@ struct Is_point_set_3 : std::false_type {};
 template <typename P, typename V>
 struct Is_point_set_3<CGAL::Point_set_3<P, V>> : std::true_type {};
 
-/// Positions of a range through its point map (CGAL::Point_set_3 needs none), in double precision.
+/// Positions of a range through its point map (CGAL::Point_set_3 needs none), in double precision. A range
+/// of pmorph::Vector3 with no point map is taken as is.
 template <typename PointRange, typename NP>
 std::vector<Vector3> positions_from_range(const PointRange& points, const NP& np) {
-  using Helper = CGAL::Point_set_processing_3_np_helper<PointRange, NP>;
-  const auto point_map = Helper::get_const_point_map(points, np);
-  std::vector<Vector3> out;
-  out.reserve(std::size_t(std::distance(points.begin(), points.end())));
-  for (const auto& item : points) {
-    const auto& p = get(point_map, item);
-    out.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+  using Value = typename std::iterator_traits<typename PointRange::const_iterator>::value_type;
+  constexpr bool has_point_map =
+      !std::is_same<typename CGAL::internal_np::Get_param<typename NP::base, CGAL::internal_np::point_t>::type,
+                    CGAL::internal_np::Param_not_found>::value;
+  if constexpr (std::is_same<Value, Vector3>::value && !has_point_map) {
+    return std::vector<Vector3>(points.begin(), points.end());
+  } else {
+    using Helper = CGAL::Point_set_processing_3_np_helper<PointRange, NP>;
+    const auto point_map = Helper::get_const_point_map(points, np);
+    std::vector<Vector3> out;
+    out.reserve(std::size_t(std::distance(points.begin(), points.end())));
+    for (const auto& item : points) {
+      const auto& p = get(point_map, item);
+      out.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    }
+    return out;
   }
-  return out;
 }
 
 /// Positions and normals of a range; throws Input_error when it has no normals.
@@ -71,6 +81,7 @@ Oriented_point_cloud oriented_cloud_from_range(const PointRange& points, const N
 ///
 /// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`.
 /// Results are bit-identical whatever the thread count (every projection is independent).
+/// \param points a range of CGAL points (or of pmorph::Vector3)
 /// \param np optional: `point_map` (default: identity, or the point map of a `CGAL::Point_set_3`),
 /// `callback` (`std::function<bool(double)>`, fraction done; return false to stop).
 /// \return false when the callback stopped the run; nothing is written then.
@@ -84,8 +95,10 @@ bool project_points(const PointRange& points, const Point_set_surface& surface, 
       choose_parameter(get_parameter(np, CGAL::internal_np::callback), Progress_callback());
   const std::vector<Vector3> queries = internal::positions_from_range(points, np);
   std::vector<Surface_projection> result(queries.size());
+  // Processed along a space-filling curve (cache friendly), each result written to its query's slot.
+  const std::vector<std::size_t> order = internal::spatial_order(queries, surface.support());
   const bool done = internal::parallel_for_each_index<ConcurrencyTag>(
-      queries.size(), [&](std::size_t i) { result[i] = surface.project(queries[i]); }, callback);
+      queries.size(), [&](std::size_t k) { result[order[k]] = surface.project(queries[order[k]]); }, callback);
   if (!done) return false;
   std::copy(result.begin(), result.end(), out);
   return true;

@@ -18,18 +18,17 @@ Vector3 Apss_surface::gradient(const Vector3& x) const {
 }
 
 Surface_projection Apss_surface::project(const Vector3& x) const {
-  return internal::iterate_projection(x, samples_.parameters(), [this](const Vector3& y) { return fit(y); });
+  return internal::iterate_projection(samples_, x, [this](const Vector3& y) { return fit(y); });
 }
 
 internal::Pss_step Apss_surface::fit(const Vector3& x) const {
   // Weighted moments in the frame centred on x (q = p - x), one pass over the neighbours.
-  const auto& normals = samples_.cloud().normals;
   const bool per_point = samples_.has_per_point_radii();
   double sw = 0, spp = 0, spn = 0, swh = 0;
   Vector3 sp = Vector3::Zero(), sn = Vector3::Zero();
   samples_.for_each_neighbor(x, [&](std::size_t i, const Vector3& q, const internal::Kernel_value& k) {
     const double w = k.phi;
-    const Vector3& n = normals[i];
+    const Vector3& n = samples_.normal(i);
     sw += w;
     sp += w * q;
     sn += w * n;

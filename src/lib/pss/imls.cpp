@@ -18,16 +18,15 @@ Vector3 Imls_surface::gradient(const Vector3& x) const {
 }
 
 Surface_projection Imls_surface::project(const Vector3& x) const {
-  return internal::iterate_projection(x, samples_.parameters(), [this](const Vector3& y) { return fit(y); });
+  return internal::iterate_projection(samples_, x, [this](const Vector3& y) { return fit(y); });
 }
 
 internal::Pss_step Imls_surface::fit(const Vector3& x) const {
-  const auto& normals = samples_.cloud().normals;
   const bool per_point = samples_.has_per_point_radii();
   double sw = 0, sf = 0, swh = 0;
   Vector3 sgw = Vector3::Zero(), sgf = Vector3::Zero(), sn = Vector3::Zero();
   samples_.for_each_neighbor(x, [&](std::size_t i, const Vector3& q, const internal::Kernel_value& k) {
-    const Vector3& n = normals[i];
+    const Vector3& n = samples_.normal(i);
     const double fx = -q.dot(n);        // (x - p_i).n_i
     const Vector3 gw = -k.dphi * q;     // grad of the weight: dphi (x - p_i)
     sw += k.phi;

@@ -34,6 +34,8 @@ Pss_samples::Pss_samples(Oriented_point_cloud cloud, const Pss_parameters& param
   if (!(parameters_.rimls_sigma_r >= 0)) throw Parameter_error("rimls_sigma_r: must be positive (or 0 for the default)");
 
   grid_ = Neighbor_search(cloud_.points);
+  normals_.resize(cloud_.size());
+  for (std::size_t s = 0; s < cloud_.size(); ++s) normals_[s] = cloud_.normals[grid_.index_of_slot(s)];
   if (!parameters_.per_point_radii) {
     if (parameters_.scale == 0) parameters_.scale = default_pss_scale(cloud_.points);
     support_ = parameters_.scale;
@@ -46,11 +48,11 @@ Pss_samples::Pss_samples(Oriented_point_cloud cloud, const Pss_parameters& param
   const std::size_t n = cloud_.size();
   const std::size_t k = std::min<std::size_t>(std::size_t(parameters_.radius_neighbors), n - 1);
   radii_.assign(n, 0);
-  parallel_for_each_index<CGAL::Parallel_if_available_tag>(n, [&](std::size_t i) {
+  parallel_for_each_index<CGAL::Parallel_if_available_tag>(n, [&](std::size_t s) {
     thread_local std::vector<std::size_t> indices;
     thread_local std::vector<double> d2;
-    grid_.k_nearest(cloud_.points[i], k + 1, indices, d2);  // the sample itself comes first
-    radii_[i] = parameters_.scale * std::sqrt(d2.back());
+    grid_.k_nearest(grid_.slot_point(s), k + 1, indices, d2);  // the sample itself comes first
+    radii_[s] = parameters_.scale * std::sqrt(d2.back());
   });
   // A sample whose k neighbours coincide with it would have no support: give it the smallest positive one.
   double smallest = 0;
@@ -71,6 +73,18 @@ bool Pss_samples::is_defined_at(const Vector3& x) const {
   // Stops scanning cheaply once found: the remaining callbacks do nothing.
   for_each_neighbor(x, [&](std::size_t, const Vector3&, const Kernel_value&) { found = true; });
   return found;
+}
+
+std::size_t Pss_samples::nearest_in_reach(const Vector3& x) const {
+  std::size_t best = cloud_.size();
+  double best_phi = 0;
+  for_each_neighbor(x, [&](std::size_t s, const Vector3&, const Kernel_value& k) {
+    if (k.phi > best_phi || (k.phi == best_phi && s < best)) {
+      best_phi = k.phi;
+      best = s;
+    }
+  });
+  return best;
 }
 
 Pss_samples::Plane_value Pss_samples::nearest_plane(const Vector3& x) const {

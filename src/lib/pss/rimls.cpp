@@ -19,7 +19,7 @@ Vector3 Rimls_surface::gradient(const Vector3& x) const {
 }
 
 Surface_projection Rimls_surface::project(const Vector3& x) const {
-  return internal::iterate_projection(x, samples_.parameters(), [this](const Vector3& y) { return fit(y); });
+  return internal::iterate_projection(samples_, x, [this](const Vector3& y) { return fit(y); });
 }
 
 namespace {
@@ -38,11 +38,10 @@ internal::Pss_step Rimls_surface::fit(const Vector3& x) const {
   // The refits revisit the same neighbours: gather them once into a per-thread buffer (no allocation once warm).
   thread_local std::vector<Rimls_neighbor> nbs;
   nbs.clear();
-  const auto& normals = samples_.cloud().normals;
   const bool per_point = samples_.has_per_point_radii();
   double swh = 0, sw0 = 0;
   samples_.for_each_neighbor(x, [&](std::size_t i, const Vector3& q, const internal::Kernel_value& k) {
-    nbs.push_back({-q, normals[i], -q.dot(normals[i]), k.phi, k.dphi});
+    nbs.push_back({-q, samples_.normal(i), -q.dot(samples_.normal(i)), k.phi, k.dphi});
     sw0 += k.phi;
     if (per_point) swh += k.phi * samples_.radius(i);
   });

@@ -18,18 +18,17 @@ Vector3 Spss_surface::gradient(const Vector3& x) const {
 }
 
 Surface_projection Spss_surface::project(const Vector3& x) const {
-  return internal::iterate_projection(x, samples_.parameters(), [this](const Vector3& y) { return fit(y); });
+  return internal::iterate_projection(samples_, x, [this](const Vector3& y) { return fit(y); });
 }
 
 internal::Pss_step Spss_surface::fit(const Vector3& x) const {
-  const auto& normals = samples_.cloud().normals;
   const bool per_point = samples_.has_per_point_radii();
   double sw = 0, swh = 0;
   Vector3 sp = Vector3::Zero(), sn = Vector3::Zero();
   samples_.for_each_neighbor(x, [&](std::size_t i, const Vector3& q, const internal::Kernel_value& k) {
     sw += k.phi;
     sp += k.phi * q;
-    sn += k.phi * normals[i];
+    sn += k.phi * samples_.normal(i);
     if (per_point) swh += k.phi * samples_.radius(i);
   });
   internal::Pss_step s;

@@ -78,6 +78,8 @@ class Point_set_surface {
   virtual Surface_kind kind() const = 0;
   /// The kernel support actually used at the samples (global scale, or the mean of per-point radii).
   virtual double support() const = 0;
+  /// The parameters actually used (defaults resolved: scale > 0).
+  virtual const Pss_parameters& parameters() const = 0;
 };
 
 /// Builds a model of the given kind on `cloud` (which needs normals; they are normalised). Throws

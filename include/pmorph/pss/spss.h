@@ -30,7 +30,7 @@ class Spss_surface final : public Point_set_surface {
   Surface_kind kind() const override { return Surface_kind::spss; }
   double support() const override { return samples_.support(); }
   /// The parameters actually used (defaults resolved).
-  const Pss_parameters& parameters() const { return samples_.parameters(); }
+  const Pss_parameters& parameters() const override { return samples_.parameters(); }
 
  private:
   internal::Pss_step fit(const Vector3& x) const;

@@ -32,7 +32,7 @@ int main() {
                                                           std::back_inserter(smoothed));
   double before = 0, after = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    before += std::pow(std::sqrt(CGAL::squared_distance(points.point(i), CGAL::ORIGIN)) - 1, 2);
+    before += std::pow(std::sqrt((points.point(i) - CGAL::ORIGIN).squared_length()) - 1, 2);
     after += std::pow(smoothed[i].point.norm() - 1, 2);
   }
   std::cout << "RMS distance to the sphere: " << std::sqrt(before / double(points.size())) << " before, "

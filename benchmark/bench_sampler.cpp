@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -47,13 +48,17 @@ Morphological_samples dilated_cube(double a, double s, std::size_t target) {
   return d;
 }
 
+// Best wall time of `repeats` runs, and the process CPU time (all threads) of that run: on a shared machine
+// the CPU time shows the work done, the wall time what a user waits.
 template <typename F>
-double best_seconds(int repeats, F&& f) {
+double best_seconds(int repeats, F&& f, double& cpu) {
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
+    const std::clock_t c0 = std::clock();
     const auto t0 = std::chrono::steady_clock::now();
     f();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (wall < best) best = wall, cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
   }
   return best;
 }
@@ -71,32 +76,35 @@ int main(int argc, char** argv) {
   const double spacing = 4 * dense_spacing;
   std::printf("dense input: %zu points (dilated cube), dense spacing %.5f, sigma_p %.5f, sigma_c %.3f\n", n,
               dense_spacing, spacing, 2 * spacing);
-  std::printf("%-44s %8s %10s %10s %12s %8s\n", "run", "threads", "seconds", "output", "input pts/s", "ratio");
+  std::printf("%-46s %7s %8s %8s %8s %12s %8s\n", "run", "threads", "wall s", "CPU s", "output", "input pts/s",
+              "ratio");
 
   using K = CGAL::Simple_cartesian<double>;
   std::vector<K::Point_3> points;
   points.reserve(n);
   for (const Vector3& p : dense.cloud.points) points.emplace_back(p.x(), p.y(), p.z());
   std::size_t grid_out = 0;
+  double anchor_cpu = 0;
   const double anchor = best_seconds(repeats, [&] {
     std::vector<K::Point_3> copy = points;
     auto end = CGAL::grid_simplify_point_set(copy, spacing);
     grid_out = std::size_t(end - copy.begin());
-  });
-  std::printf("%-44s %8d %10.3f %10zu %12.3g %8.2f\n", "anchor: CGAL::grid_simplify_point_set(sigma_p)", 1,
-              anchor, grid_out, double(n) / anchor, 1.0);
+  }, anchor_cpu);
+  std::printf("%-46s %7d %8.3f %8.3f %8zu %12.3g %8.2f\n", "anchor: CGAL::grid_simplify_point_set(sigma_p)", 1,
+              anchor, anchor_cpu, grid_out, double(n) / anchor, 1.0);
 
   for (bool features : {true, false})
     for (int threads : {1, 2}) {
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
       Morphological_samples out;
+      double cpu = 0;
       const double t = best_seconds(repeats, [&] {
         out = pmorph::morphological_sample<CGAL::Parallel_tag>(dense, spacing,
                                                                pmorph::parameters::detect_features(features));
-      });
-      std::printf("%-44s %8d %10.3f %10zu %12.3g %8.2f\n",
+      }, cpu);
+      std::printf("%-46s %7d %8.3f %8.3f %8zu %12.3g %8.2f\n",
                   features ? "Sigma (features + 6D blue noise)" : "Sigma, detect_features(false)", threads, t,
-                  out.size(), double(n) / t, t / anchor);
+                  cpu, out.size(), double(n) / t, t / anchor);
     }
   return 0;
 }

@@ -55,6 +55,11 @@ constexpr double group_tightness = 0.1;
 constexpr int max_groups = 8;
 // The m(π) tie-break of the elimination is evaluated on this many nearest dense neighbours.
 constexpr std::size_t importance_neighbors = 8;
+// Candidates of the blue-noise stage per σ_p² of surface. Sample elimination needs a candidate set a few times
+// denser than its output (Yuksel 2015 uses 5x); the output has about 1.2-1.5 samples per σ_p², so ten is
+// plenty, and a denser input only costs time (elimination work grows with the square of the density).
+// Denser parts of the input are thinned at random (seeded) to that density; sparser ones are kept whole.
+constexpr double candidate_density = 10.0;
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -87,6 +92,7 @@ struct Local_analysis {
   Vector3 direction = Vector3::Zero();  // d_qem, the weakest singular direction (lines only)
   double residual = 0;                  // RMS distance of the vicinity's tangent planes to p_qem
   double importance = 0;                // m(π) of Eq. 19 against the nearest dense neighbours
+  bool candidate = false;               // kept in the candidate set of the blue-noise stage
 };
 
 // Greedy grouping of unit normals (see group_cos); returns whether they form at least `min_groups` tight
@@ -435,7 +441,7 @@ class Blue_noise_2d {
   // Works on slots (positions in grid.order), so that a cell's samples are contiguous in memory: blocks
   // running concurrently then write to disjoint stretches of the state arrays.
   Blue_noise_2d(const Cell_grid& grid, const std::vector<Vector3>& P, const std::vector<Vector3>& C,
-                const std::vector<Local_analysis>& analysis, const std::vector<Vector3>& fixed_points,
+                const std::vector<double>& importance, const std::vector<Vector3>& fixed_points,
                 const std::vector<Vector3>& fixed_P, const std::vector<Vector3>& fixed_C, std::uint64_t seed)
       : g_(grid), fixed_P_(fixed_P), fixed_C_(fixed_C), status_(grid.order.size(), live),
         local_(grid.order.size(), 0), fixed_in_cell_(grid.cell_key.size()), kept_in_cell_(grid.cell_key.size()) {
@@ -443,7 +449,7 @@ class Blue_noise_2d {
     P_.resize(n), C_.resize(n), importance_.resize(n), key_.resize(n), cell_of_slot_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t i = g_.order[k];
-      P_[k] = P[i], C_[k] = C[i], importance_[k] = analysis[i].importance;
+      P_[k] = P[i], C_[k] = C[i], importance_[k] = importance[i];
       key_[k] = splitmix64(seed ^ splitmix64(i));
     }
     for (std::size_t c = 0; c + 1 < g_.cell_begin.size(); ++c)
@@ -656,8 +662,19 @@ Morphological_samples morphological_sample(const Morphological_samples& dense,
     std::vector<std::size_t> nbrs, nearest;
     std::vector<double> d2;
     for (std::size_t i = b; i < e; ++i) {
-      if (o.detect_features) analysis[i] = analyse(i, search, dense, o, nbrs);
       search.k_nearest(points[i], importance_neighbors + 1, nearest, d2);
+      // Surface density of the sample's own side from its k nearest: (same-side count) / (π r_k²) per unit
+      // area (the other side of a thin sheet is another surface and must not thin this one).
+      const double r2 = d2.empty() ? 0.0 : d2.back();
+      std::size_t same_side = 0;
+      for (std::size_t j : nearest) same_side += j != i && dense.cloud.normals[j].dot(dense.cloud.normals[i]) > 0;
+      const double per_cell = r2 > 0 ? double(same_side) / (3.14159265358979323846 * r2) * o.spacing * o.spacing
+                                     : std::numeric_limits<double>::infinity();
+      const double keep = std::min(1.0, candidate_density / per_cell);
+      if (double(splitmix64(o.random_seed ^ splitmix64(i ^ 0xC4D1DA7Eull)) >> 11) * 0x1.0p-53 >= keep) continue;
+      // Candidates only: the others serve as neighbours (QEM vicinities, kernels) but are never output.
+      if (o.detect_features) analysis[i] = analyse(i, search, dense, o, nbrs);
+      analysis[i].candidate = true;
       nearest.erase(std::remove(nearest.begin(), nearest.end(), i), nearest.end());
       if (nearest.size() > importance_neighbors) nearest.resize(importance_neighbors);
       analysis[i].importance = importance(i, nearest, P, C);
@@ -676,10 +693,21 @@ Morphological_samples morphological_sample(const Morphological_samples& dense,
     fixed_C[f] = C[features[f].source];
   }
 
-  const Cell_grid grid = build_grid(points, fixed_points, o, parallel);
-  Blue_noise_2d blue_noise(grid, P, C, analysis, fixed_points, fixed_P, fixed_C, o.random_seed);
+  // The blue-noise stage sees the candidates only (feature samples lie within the QEM radius of one).
+  std::vector<std::size_t> candidates;
+  for (std::size_t i = 0; i < n; ++i)
+    if (analysis[i].candidate) candidates.push_back(i);
+  std::vector<Vector3> cand_points(candidates.size()), cand_P(candidates.size()), cand_C(candidates.size());
+  std::vector<double> cand_importance(candidates.size());
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const std::size_t i = candidates[k];
+    cand_points[k] = points[i], cand_P[k] = P[i], cand_C[k] = C[i], cand_importance[k] = analysis[i].importance;
+  }
+  const Cell_grid grid = build_grid(cand_points, fixed_points, o, parallel);
+  Blue_noise_2d blue_noise(grid, cand_P, cand_C, cand_importance, fixed_points, fixed_P, fixed_C, o.random_seed);
   if (!blue_noise.run(parallel, stage(callback, 0.5, 1.0))) return {};
-  const std::vector<std::size_t> kept = blue_noise.kept();
+  std::vector<std::size_t> kept = blue_noise.kept();
+  for (std::size_t& k : kept) k = candidates[k];
 
   out.cloud.reserve(features.size() + kept.size());
   out.centroids.reserve(features.size() + kept.size());

@@ -178,30 +178,21 @@ TEST(MorphologicalSampler, SpacingIsHalfTheSmallerScale) {
   EXPECT_THROW(pmorph::morphological_spacing(0.1, -1), pmorph::Parameter_error);
 }
 
-TEST(MorphologicalSampler, CubeCreasesRecallAndPrecision) {
-  const Cube_case& c = cube_case();
-  const Morphological_samples& r = cube_result();
-  const double h = c.spacing();
-  ASSERT_GT(r.feature_count, 0u);
-  const std::vector<Vector3> features(r.cloud.points.begin(), r.cloud.points.begin() + std::ptrdiff_t(r.feature_count));
-  const auto edges = cube_edges(c.A());
+struct Crease_figures {
+  double worst = 0;            // largest distance of a Π_1D* sample to the exact creases, in spacings
+  double min_recall = 1;       // smallest share of a crease within one spacing of a Π_1D* sample
+  double min_recall_all = 1;   // same with every sample of Σ
+};
 
-  // Precision: every sample of Π_1D* lies within 0.5 spacing of an exact crease.
-  double worst = 0;
+Crease_figures crease_figures(const Morphological_samples& r, double A, double h) {
+  Crease_figures f;
+  const std::vector<Vector3> features(r.cloud.points.begin(), r.cloud.points.begin() + std::ptrdiff_t(r.feature_count));
+  const auto edges = cube_edges(A);
   for (const Vector3& p : features) {
     double d = std::numeric_limits<double>::infinity();
     for (const auto& e : edges) d = std::min(d, distance_to_segment(p, e[0], e[1]));
-    worst = std::max(worst, d);
+    f.worst = std::max(f.worst, d / h);
   }
-  EXPECT_LE(worst, 0.5 * h);
-
-  // Corners: one feature sample per cube corner, on it.
-  EXPECT_EQ(r.corner_count, 8u);
-  for (std::size_t k = 0; k < r.corner_count; ++k)
-    EXPECT_NEAR(r.cloud.points[k].cwiseAbs().minCoeff(), c.A(), 0.5 * h) << "corner " << k;
-
-  // Recall, with Π_1D* alone (stricter than with all of Σ): >= 95 % of each crease within 1 spacing.
-  double min_recall = 1, min_recall_all = 1;
   for (const auto& e : edges) {
     const int steps = 1000;
     int hit = 0, hit_all = 0;
@@ -211,16 +202,55 @@ TEST(MorphologicalSampler, CubeCreasesRecallAndPrecision) {
       hit += std::any_of(features.begin(), features.end(), near);
       hit_all += std::any_of(r.cloud.points.begin(), r.cloud.points.end(), near);
     }
-    min_recall = std::min(min_recall, hit / double(steps + 1));
-    min_recall_all = std::min(min_recall_all, hit_all / double(steps + 1));
+    f.min_recall = std::min(f.min_recall, hit / double(steps + 1));
+    f.min_recall_all = std::min(f.min_recall_all, hit_all / double(steps + 1));
   }
-  EXPECT_GE(min_recall, 0.95);
+  return f;
+}
+
+TEST(MorphologicalSampler, CubeCreasesRecallAndPrecision) {
+  const Cube_case& c = cube_case();
+  const Morphological_samples& r = cube_result();
+  const double h = c.spacing();
+  ASSERT_GT(r.feature_count, 0u);
+  const Crease_figures f = crease_figures(r, c.A(), h);
+  // Precision: every sample of Π_1D* lies within 0.5 spacing of an exact crease.
+  EXPECT_LE(f.worst, 0.5);
+  // Recall, with Π_1D* alone (stricter than with all of Σ): >= 95 % of each crease within 1 spacing.
+  EXPECT_GE(f.min_recall, 0.95);
+  // Corners: one feature sample per cube corner, on it.
+  EXPECT_EQ(r.corner_count, 8u);
+  for (std::size_t k = 0; k < r.corner_count; ++k)
+    EXPECT_NEAR(r.cloud.points[k].cwiseAbs().minCoeff(), c.A(), 0.5 * h) << "corner " << k;
   std::cout << "[ figures  ] cube: " << r.feature_count << " feature samples (" << r.corner_count
             << " corners), " << r.size() << " in all from " << c.dense.size() << "; worst crease distance "
-            << worst / h << " spacing; min recall over the 12 creases " << min_recall << " (Pi_1D*), "
-            << min_recall_all << " (all of Sigma)\n";
-  RecordProperty("crease_recall_min", std::to_string(min_recall));
-  RecordProperty("crease_precision_worst_over_spacing", std::to_string(worst / h));
+            << f.worst << " spacing; min recall over the 12 creases " << f.min_recall << " (Pi_1D*), "
+            << f.min_recall_all << " (all of Sigma)\n";
+  RecordProperty("crease_recall_min", std::to_string(f.min_recall));
+  RecordProperty("crease_precision_worst_over_spacing", std::to_string(f.worst));
+}
+
+// The same cube with noisy data: normals tilted by 1 degree (RMS per axis) and positions moved by 0.02 σ_p.
+// The paper's ratio 10^3 allows about that much (at 2 degrees λ3 reaches 10^-3 λ2 and lines are lost; a
+// threshold of 10^2 then recovers them).
+TEST(MorphologicalSampler, CubeCreasesWithNoisyNormals) {
+  Cube_case c;
+  const double h = c.spacing();
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> gauss;
+  for (std::size_t i = 0; i < c.dense.size(); ++i) {
+    const Vector3 tilt = (pi / 180) * Vector3(gauss(rng), gauss(rng), gauss(rng));
+    c.dense.cloud.normals[i] = (c.dense.cloud.normals[i] + tilt).normalized();
+    c.dense.cloud.points[i] += 0.02 * h * Vector3(gauss(rng), gauss(rng), gauss(rng));
+  }
+  const Morphological_samples r = pmorph::morphological_sample<CGAL::Parallel_tag>(
+      c.dense, h, pmorph::parameters::centroid_scale(c.s));
+  const Crease_figures f = crease_figures(r, c.A(), h);
+  EXPECT_LE(f.worst, 0.5);
+  EXPECT_GE(f.min_recall, 0.95);
+  EXPECT_EQ(r.corner_count, 8u);
+  std::cout << "[ figures  ] noisy cube: worst crease distance " << f.worst << " spacing; min recall "
+            << f.min_recall << " (Pi_1D*)\n";
 }
 
 TEST(MorphologicalSampler, CubeFacesAreBlueNoise) {

@@ -1,6 +1,6 @@
 // CGAL's Kd_tree against pmorph's uniform grid (internal/neighbor_search.h) for the queries the point set
-// surfaces make: 1M samples of a noisy unit sphere, fixed-radius balls holding about 30 samples (the PSS
-// support) and 16/30 nearest neighbours (per-point radii, mean spacing). One thread, same queries.
+// surfaces make: 1M samples of a noisy unit sphere, fixed-radius balls of the PSS support (about 30 samples
+// of the surface in reach) and 16/30 nearest neighbours (per-point radii, mean spacing). One thread, same queries.
 //
 //   cmake --build build --target bench_neighbor_search && ./build/benchmark/bench_neighbor_search [points]
 #include <pmorph/internal/neighbor_search.h>
@@ -10,6 +10,8 @@
 #include <CGAL/Orthogonal_k_neighbor_search.h>
 #include <CGAL/Search_traits_3.h>
 #include <CGAL/Simple_cartesian.h>
+
+#include <boost/iterator/function_output_iterator.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -29,18 +31,6 @@ double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Counts the neighbours so that neither side can skip work; both counts must agree.
-struct Counter {
-  std::size_t count = 0;
-  Counter& operator*() { return *this; }
-  Counter& operator++() { return *this; }
-  Counter operator++(int) { return *this; }
-  template <typename T>
-  Counter& operator=(const T&) {
-    ++count;
-    return *this;
-  }
-};
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,7 +45,8 @@ int main(int argc, char** argv) {
     cgal_points[i] = K::Point_3(points[i].x(), points[i].y(), points[i].z());
   }
   std::vector<Vector3> queries(m);
-  for (auto& q : queries) q = Vector3(g(rng), g(rng), g(rng)).normalized() * (1 + 0.01 * (rng() % 2 ? 1 : -1));
+  // Where the PSS fits are made once a projection has started: on the (noisy) surface.
+  for (auto& q : queries) q = Vector3(g(rng), g(rng), g(rng)).normalized() + 0.005 * Vector3(g(rng), g(rng), g(rng));
   const double radius = std::sqrt(30.0 * 4.0 / double(n));  // about 30 samples in the ball
 
   auto t0 = std::chrono::steady_clock::now();
@@ -66,23 +57,29 @@ int main(int argc, char** argv) {
   tree.build();
   const double tree_build = since(t0);
 
-  std::printf("%zu points on a noisy unit sphere (noise 0.005), %zu queries 0.01 off the surface, one thread\n\n", n,
+  std::printf("%zu points on a noisy unit sphere (noise 0.005), %zu queries on the noisy surface, random order, one thread\n\n", n,
               m);
   std::printf("| query | Kd_tree | grid | grid speed-up |\n|---|---|---|---|\n");
   std::printf("| build | %.3f s | %.3f s (cell %.4f) | %.1fx |\n", tree_build, grid_build, grid.cell_size(),
               tree_build / grid_build);
 
   for (double r : {radius, 2 * radius}) {
-    Counter tree_count, grid_count;
+    // Both sides count the points found, so neither can skip work; the counts must agree.
+    std::size_t tree_count = 0, grid_count = 0;
+    struct Count {  // copy-assignable, unlike a lambda
+      std::size_t* c;
+      void operator()(const K::Point_3&) const { ++*c; }
+    };
+    auto counter = boost::make_function_output_iterator(Count{&tree_count});
     t0 = std::chrono::steady_clock::now();
     for (const Vector3& q : queries)
-      tree_count = tree.search(tree_count, CGAL::Fuzzy_sphere<Traits>(K::Point_3(q.x(), q.y(), q.z()), r, 0.0));
+      tree.search(counter, CGAL::Fuzzy_sphere<Traits>(K::Point_3(q.x(), q.y(), q.z()), r, 0.0));
     const double tt = since(t0);
     t0 = std::chrono::steady_clock::now();
-    for (const Vector3& q : queries) grid.for_each_in_ball(q, r, [&](std::size_t, double) { ++grid_count.count; });
+    for (const Vector3& q : queries) grid.for_each_in_ball(q, r, [&](std::size_t, double) { ++grid_count; });
     const double tg = since(t0);
-    if (tree_count.count != grid_count.count) std::printf("MISMATCH %zu vs %zu\n", tree_count.count, grid_count.count);
-    std::printf("| ball r = %.4f (%.1f in reach) | %.0f k/s | %.0f k/s | %.1fx |\n", r, double(grid_count.count) / double(m),
+    if (tree_count != grid_count) std::printf("MISMATCH %zu vs %zu\n", tree_count, grid_count);
+    std::printf("| ball r = %.4f (%.1f in reach) | %.0f k/s | %.0f k/s | %.1fx |\n", r, double(grid_count) / double(m),
                 double(m) / tt / 1e3, double(m) / tg / 1e3, tt / tg);
   }
   for (std::size_t k : {16, 30}) {

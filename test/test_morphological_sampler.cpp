@@ -105,6 +105,32 @@ Morphological_samples rounded_box(const Vector3& half, double s, double h, unsig
   return d;
 }
 
+// Dense random sampling of a closed cylinder (radius R, height 2H, flat caps): two circular creases of
+// radius R between a curved side and a flat cap. Element centres: p - s n (a dilation by a ball of radius s).
+Morphological_samples capped_cylinder(double R, double H, double s, double h, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uni(0, 1);
+  Morphological_samples d;
+  auto add = [&](const Vector3& p, const Vector3& n) {
+    d.cloud.push_back(p, n);
+    d.centroids.push_back(p - s * n);
+  };
+  const double density = 1 / (h * h);
+  for (int side = -1; side <= 1; side += 2) {
+    const int count = int(pi * R * R * density);
+    for (int k = 0; k < count; ++k) {
+      const double r = R * std::sqrt(uni(rng)), t = 2 * pi * uni(rng);
+      add(Vector3(r * std::cos(t), r * std::sin(t), side * H), Vector3(0, 0, side));
+    }
+  }
+  const int count = int(2 * pi * R * 2 * H * density);
+  for (int k = 0; k < count; ++k) {
+    const double t = 2 * pi * uni(rng);
+    add(Vector3(R * std::cos(t), R * std::sin(t), (2 * uni(rng) - 1) * H), Vector3(std::cos(t), std::sin(t), 0));
+  }
+  return d;
+}
+
 double distance_to_segment(const Vector3& p, const Vector3& a, const Vector3& b) {
   const Vector3 ab = b - a;
   const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
@@ -251,6 +277,40 @@ TEST(MorphologicalSampler, CubeCreasesWithNoisyNormals) {
   EXPECT_EQ(r.corner_count, 8u);
   std::cout << "[ figures  ] noisy cube: worst crease distance " << f.worst << " spacing; min recall "
             << f.min_recall << " (Pi_1D*)\n";
+}
+
+// A curved crease: with the paper's ratio 10^3 the weakest eigenvalue also carries the crease's own turning
+// (about (ρ / R)² / 3 for a vicinity of radius ρ), so circles of radius above about 10 ρ are kept as lines
+// (measured: 91 % recall at 8 ρ, 99 % at 12 ρ, 100 % at 30 ρ; a threshold of 10^2 keeps 8 ρ whole).
+TEST(MorphologicalSampler, CurvedCreasesOfACylinder) {
+  const double h = 0.02, rho = 2.5 * h, R = 12 * rho, H = 0.1;
+  const Morphological_samples dense = capped_cylinder(R, H, 2 * h, h / 3, 3);
+  const Morphological_samples r = pmorph::morphological_sample<CGAL::Parallel_tag>(dense, h);
+  EXPECT_EQ(r.corner_count, 0u);
+  double worst = 0;
+  for (std::size_t k = 0; k < r.feature_count; ++k) {
+    const Vector3& p = r.cloud.points[k];
+    worst = std::max(worst, std::hypot(std::hypot(p.x(), p.y()) - R, std::abs(p.z()) - H) / h);
+  }
+  EXPECT_LE(worst, 0.5);
+  const int steps = 2000;
+  double min_recall = 1;
+  for (int side = -1; side <= 1; side += 2) {
+    int hit = 0;
+    for (int k = 0; k < steps; ++k) {
+      const double t = 2 * pi * k / steps;
+      const Vector3 q(R * std::cos(t), R * std::sin(t), side * H);
+      for (std::size_t j = 0; j < r.feature_count; ++j)
+        if ((r.cloud.points[j] - q).norm() <= h) {
+          ++hit;
+          break;
+        }
+    }
+    min_recall = std::min(min_recall, hit / double(steps));
+  }
+  EXPECT_GE(min_recall, 0.95);
+  std::cout << "[ figures  ] capped cylinder, crease radius 12 x QEM radius: " << r.feature_count
+            << " feature samples, worst crease distance " << worst << " spacing, min recall " << min_recall << "\n";
 }
 
 TEST(MorphologicalSampler, CubeFacesAreBlueNoise) {

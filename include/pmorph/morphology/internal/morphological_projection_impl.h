@@ -1,0 +1,466 @@
+// pmorph internal: the implementation of Morphological_projector (included by its header; the library's own
+// element models are instantiated once in src/lib/morphology/morphological_projection.cpp).
+#ifndef PMORPH_MORPHOLOGY_INTERNAL_MORPHOLOGICAL_PROJECTION_IMPL_H
+#define PMORPH_MORPHOLOGY_INTERNAL_MORPHOLOGICAL_PROJECTION_IMPL_H
+
+#include <pmorph/error.h>
+#include <pmorph/morphology/internal/poisson_disk.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace pmorph {
+
+namespace internal {
+struct Mean_shift_neighbor {
+  std::uint32_t index;
+  double exponent;
+};
+}  // namespace internal
+
+template <typename E>
+Morphological_projector<E>::Morphological_projector(const Point_set_surface& surface, const E& element,
+                                                    Morphology_side side,
+                                                    const Morphological_projection_parameters& parameters)
+    : element_(side == Morphology_side::dilation ? element : element.reflection()),
+      side_(side),
+      sign_(side == Morphology_side::dilation ? 1.0 : -1.0),
+      surface_(&surface) {
+  init(surface.samples(), parameters);
+}
+
+template <typename E>
+Morphological_projector<E>::Morphological_projector(const Oriented_point_cloud& samples, const E& element,
+                                                    Morphology_side side,
+                                                    const Morphological_projection_parameters& parameters)
+    : element_(side == Morphology_side::dilation ? element : element.reflection()),
+      side_(side),
+      sign_(side == Morphology_side::dilation ? 1.0 : -1.0) {
+  init(samples, parameters);
+}
+
+template <typename E>
+void Morphological_projector<E>::init(const Oriented_point_cloud& samples,
+                                      const Morphological_projection_parameters& parameters) {
+  if (samples.empty()) throw Input_error("morphology: the input point set is empty");
+  if (!samples.has_normals()) throw Input_error("morphology: the input points need oriented normals");
+  if (parameters.number_of_seeds < 1 || parameters.number_of_seeds > Morphological_projection::max_modes)
+    throw Parameter_error("number_of_seeds: must be between 1 and " +
+                          std::to_string(Morphological_projection::max_modes));
+  if (parameters.bandwidth < 0 || parameters.coarse_radius < 0 || parameters.tolerance < 0)
+    throw Parameter_error("morphological projection: bandwidth, coarse_radius and tolerance must be >= 0");
+  params_ = parameters;
+  points_ = samples.points;
+  normals_.resize(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double n = samples.normals[i].norm();
+    if (!(n > 0) || !samples.points[i].allFinite())
+      throw Input_error("morphology: input point " + std::to_string(i) + " has a zero normal or a non-finite value");
+    normals_[i] = (sign_ / n) * samples.normals[i];
+  }
+  fine_ = internal::Neighbor_search(points_);
+  // Mean nearest-neighbour spacing on a deterministic subset (every k-th sample) for speed.
+  {
+    std::vector<std::size_t> idx;
+    std::vector<double> d2;
+    const std::size_t stride = std::max<std::size_t>(1, points_.size() / 20000);
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < points_.size(); i += stride) {
+      fine_.k_nearest(points_[i], 2, idx, d2);
+      if (d2.size() == 2) sum += std::sqrt(d2[1]), ++count;
+    }
+    spacing_ = count ? sum / double(count) : element_.scale() / 10;
+    if (!(spacing_ > 0)) spacing_ = element_.scale() / 10;
+  }
+  sigma_ = params_.bandwidth > 0 ? params_.bandwidth : 2 * spacing_;
+  inv_sigma2_ = 1 / (sigma_ * sigma_);
+  // We chose a value kernel half as wide as the spatial one: the modes are the same, the mean shift
+  // contracts about five times faster than with equal widths (the paper's Eq. 10 uses one sigma for both).
+  inv_sigma_b2_ = 4 * inv_sigma2_;
+  fine_ = internal::Neighbor_search(points_, sigma_);
+  tol_ = params_.tolerance > 0 ? params_.tolerance : 1e-5 * element_.scale();
+  gamma_ = element_.minimum();
+  support_ = surface_ ? surface_->support() : 0;
+  separation_ = 2 * sigma_;
+  search_ratio_ = element_.bounding_radius() / element_.inner_radius();
+
+  // Sec. 4: a Poisson-disk subsample at a fifth of the element scale, in a grid of cell = scale.
+  coarse_radius_ = params_.coarse_radius > 0 ? params_.coarse_radius : element_.scale() / 5;
+  internal::Poisson_disk_grid grid(coarse_radius_);
+  for (const Vector3& p : points_) grid.try_insert(p);
+  coarse_points_ = grid.points();
+  coarse_ = internal::Neighbor_search(coarse_points_, element_.scale());
+  // The coarse search can miss the best sample by the coarse radius; values within this margin of the
+  // best are still candidates for the second seed.
+  margin_ = element_.max_gradient_norm() * coarse_radius_;
+  separation_ = std::max(separation_, coarse_radius_ * 1.5);
+}
+
+template <typename E>
+Vector3 Morphological_projector<E>::offset_seed(std::size_t i) const {
+  return points_[i] + element_.support_point_at(points_[i], normals_[i]);
+}
+
+// The closest coarse samples under the element distance B_p(x). Any p with B_p(x) <= v satisfies
+// |x - p| <= (R_b / r_in) (v - gamma) for the elements' gauges (gamma = min B), so the ball query is exact
+// for that bound.
+template <typename E>
+int Morphological_projector<E>::global_seeds(const Vector3& x, Vector3* seeds, int max_seeds) const {
+  const Vector3& nn = coarse_points_[coarse_.nearest(x)];
+  const double v0 = element_.value_at(nn, x);
+  const double radius = std::max(0.0, search_ratio_ * (v0 + margin_ - gamma_));
+  struct Candidate {
+    double value;
+    std::uint32_t index;
+  };
+  thread_local std::vector<Candidate> candidates;
+  candidates.clear();
+  double best = std::numeric_limits<double>::infinity();
+  coarse_.for_each_in_ball(x, std::max(radius, (nn - x).norm()), [&](std::size_t i, double) {
+    const double v = element_.value_at(coarse_points_[i], x);
+    if (v <= v0 + margin_) candidates.push_back({v, std::uint32_t(i)});
+    best = std::min(best, v);
+  });
+  // Seed j: the lowest value (ties: lowest index) within the margin of the best, at least the separation
+  // away from the seeds already chosen. A linear scan per seed: cheaper than sorting the candidates.
+  int n = 0;
+  while (n < max_seeds) {
+    int arg = -1;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const Candidate& c = candidates[k];
+      if (c.value > best + margin_ && n > 0) continue;
+      if (arg >= 0 && (c.value > candidates[std::size_t(arg)].value ||
+                       (c.value == candidates[std::size_t(arg)].value && c.index > candidates[std::size_t(arg)].index)))
+        continue;
+      const Vector3& p = coarse_points_[c.index];
+      bool far = true;
+      for (int j = 0; j < n && far; ++j) far = (seeds[j] - p).squaredNorm() > separation_ * separation_;
+      if (far) arg = int(k);
+    }
+    if (arg < 0) break;
+    seeds[n++] = coarse_points_[candidates[std::size_t(arg)].index];
+  }
+  return n;
+}
+
+// The sample of lowest B_p(x) below `threshold` among those farther than sigma from every mode's centre
+// (the bound on |x - p| above limits the search); +infinity when there is none.
+template <typename E>
+double Morphological_projector<E>::unrepresented_minimum(const Vector3& x, const Fit& f, double threshold,
+                                                         std::size_t& arg) const {
+  double best = std::numeric_limits<double>::infinity();
+  const double sigma2 = sigma_ * sigma_;
+  fine_.for_each_in_ball(x, search_ratio_ * (threshold - gamma_), [&](std::size_t i, double) {
+    const double v = element_.value_at(points_[i], x);
+    if (!(v < threshold) || !(v < best)) return;
+    for (int j = 0; j < f.n; ++j)
+      if ((f.modes[j].center - points_[i]).squaredNorm() < sigma2) return;
+    best = v, arg = i;
+  });
+  return best;
+}
+
+// The nearest sample's tangent plane: the inside test where the surface is not defined (dense samplings).
+template <typename E>
+bool Morphological_projector<E>::behind_nearest_sample(const Vector3& x) const {
+  const std::size_t i = fine_.nearest(x);
+  return (x - points_[i]).dot(normals_[i]) < 0;
+}
+
+// Eq. 10, normalised (PAPER-NOTES): c <- sum w_i p_i / sum w_i with
+// w_i = exp(-|c - p_i|^2 / sigma^2) exp(-(v_i^2 - v_min^2) / sigma_b^2), v_i = B_{p_i}(x) - gamma >= 0
+// (the offset gamma of Eq. 37 makes the objective a density). Subtracting v_min only rescales all weights
+// and keeps them from underflowing when the element is much larger than sigma.
+template <typename E>
+bool Morphological_projector<E>::mean_shift(const Vector3& x, Vector3 c, Morphological_mode& mode) const {
+  thread_local std::vector<internal::Mean_shift_neighbor> nb;
+  const double radius = 2 * sigma_;
+  const double stop2 = (0.01 * sigma_) * (0.01 * sigma_);
+  const double value_tolerance = 1e-4 * sigma_;
+  double last_value = std::numeric_limits<double>::infinity();
+  bool any = false;
+  Vector3 normal = Vector3::Zero();
+  std::size_t best_sample = 0;
+  for (int it = 0; it < params_.mean_shift_iterations; ++it) {
+    nb.clear();
+    double vmin = std::numeric_limits<double>::infinity();
+    fine_.for_each_in_ball(c, radius, [&](std::size_t i, double d2) {
+      const double v = std::max(0.0, element_.value_at(points_[i], x) - gamma_);
+      if (v < vmin) vmin = v, best_sample = i;
+      nb.push_back({std::uint32_t(i), d2 * inv_sigma2_ + v * v * inv_sigma_b2_});
+    });
+    if (nb.empty()) break;
+    any = true;
+    const double offset = vmin * vmin * inv_sigma_b2_;
+    double w_sum = 0;
+    Vector3 p_sum = Vector3::Zero();
+    normal.setZero();
+    for (const auto& q : nb) {
+      const double w = std::exp(offset - q.exponent);
+      w_sum += w;
+      p_sum += w * points_[q.index];
+      normal += w * normals_[q.index];
+    }
+    const Vector3 next = p_sum / w_sum;
+    const double moved2 = (next - c).squaredNorm();
+    c = next;
+    // What the projection needs is B_c(x): stop once it settles too (flat minima of polyhedral elements
+    // leave the centre free to drift along a face, at no cost to the result).
+    const double value = element_.value_at(c, x);
+    const bool settled = std::abs(value - last_value) < value_tolerance;
+    last_value = value;
+    if (moved2 < stop2 || (settled && it > 0)) break;
+  }
+  if (!any) return false;
+  mode.center = c;
+  const double nn = normal.norm();
+  mode.normal = nn > 0 ? Vector3(normal / nn) : Vector3::UnitZ();
+  mode.value = element_.value_at(c, x);
+  mode.best_sample = best_sample;
+  return true;
+}
+
+template <typename E>
+void Morphological_projector<E>::fit(const Vector3& x, const Vector3* seeds, int n_seeds, Fit& f) const {
+  f.n = 0;
+  f.best = -1;
+  for (int s = 0; s < n_seeds; ++s) {
+    Morphological_mode m;
+    if (!mean_shift(x, seeds[s], m)) continue;
+    // Seeds that climbed to the same mode are merged (keep the lower value).
+    int same = -1;
+    for (int j = 0; j < f.n && same < 0; ++j)
+      if ((f.modes[j].center - m.center).squaredNorm() < 0.25 * sigma_ * sigma_) same = j;
+    if (same >= 0) {
+      if (m.value < f.modes[same].value) f.modes[same] = m;
+      continue;
+    }
+    f.modes[f.n++] = m;
+  }
+  for (int j = 0; j < f.n; ++j)
+    if (f.best < 0 || f.modes[j].value < f.modes[f.best].value) f.best = j;  // Eq. 11
+}
+
+// The indicator I_h (Sec. 3.4): the sign of the point set surface where it is defined (within its support
+// of the centre); farther away, the side of the tangent plane at the fitted centre.
+template <typename E>
+bool Morphological_projector<E>::inside(const Vector3& x, const Morphological_mode& mode) const {
+  if (surface_ && (x - mode.center).squaredNorm() < support_ * support_ && surface_->is_defined_at(x))
+    return sign_ * surface_->value(x) < 0;
+  // For a ball the fitted centre is the closest surface point, so its tangent plane decides. Other elements
+  // reach x from centres that need not be close to it (a cube's face slides over a whole patch).
+  if constexpr (E::is_euclidean_ball) return (x - mode.center).dot(mode.normal) < 0;
+  return behind_nearest_sample(x);
+}
+
+// P_B o epsilon (Eq. 12-14): shift a point on the wrong side past the surface by the element's extent,
+// then the (Newton-like) step onto the fitted element.
+template <typename E>
+Vector3 Morphological_projector<E>::step(const Vector3& x0, const Fit& f) const {
+  const Morphological_mode& m = f.modes[f.best];
+  Vector3 x = x0;
+  if (inside(x, m)) {
+    Vector3 u = m.center - x;
+    const double l = u.norm();
+    u = l > 0 ? Vector3(u / l) : Vector3(-m.normal);
+    x += element_.extent_at(m.center, u) * u;
+  }
+  const double v = element_.value_at(m.center, x);
+  const Vector3 g = element_.gradient_at(m.center, x);
+  const double gn = g.norm();
+  return gn > 0 ? Vector3(x - (v / gn) * (g / gn)) : x;
+}
+
+template <typename E>
+double Morphological_projector<E>::coarse_minimum(const Vector3& x, Vector3* argmin) const {
+  Vector3 seeds[1];
+  const int n = global_seeds(x, seeds, 1);
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  *argmin = seeds[0];
+  return element_.value_at(seeds[0], x);
+}
+
+// Eq. 9 asks for the surface point whose element reaches closest to x; the mean shift's mode is only near
+// it (the mean of the samples lies off a curved surface, and polyhedral elements touch the surface with a
+// vertex, so the sample values err at first order). Starting from the best of the snapped mode, the mode's
+// lowest sample and that sample snapped, each step goes to the minimiser on the tangent plane at c,
+// x - ((x - c) . n / h(n)) b*(n) (h the extent, b* the support point: for a ball the foot of x on the
+// plane), and back onto the surface; a step that does not lower B_c(x) is halved. Clean samples are on the
+// surface, so the lowest sample also guards sharp input edges, which every PSS rounds.
+template <typename E>
+void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_mode& m) const {
+  const Vector3 sample = points_[m.best_sample];
+  double value = element_.value_at(sample, x);
+  Vector3 c = sample, n = normals_[m.best_sample];
+  for (const Vector3& start : {m.center, sample}) {
+    const Surface_projection sp = surface_->project(start);
+    if (sp.status != Projection_status::converged) continue;
+    const double v = element_.value_at(sp.point, x);
+    if (v < value) value = v, c = sp.point, n = sign_ * sp.normal;
+  }
+  double lambda = 1;
+  for (int it = 0; it < 12 && lambda > 1.0 / 16; ++it) {
+    const double h = element_.extent_at(c, n);
+    if (!(h > 0)) break;
+    const Vector3 target = x - ((x - c).dot(n) / h) * element_.support_point_at(c, n);
+    const Vector3 trial = c + lambda * (target - c);
+    if ((trial - c).squaredNorm() < tol_ * tol_) break;
+    const Surface_projection sp = surface_->project(trial);
+    if (sp.status != Projection_status::converged) break;
+    const double v = element_.value_at(sp.point, x);
+    if (v < value) {
+      value = v, c = sp.point, n = sign_ * sp.normal;
+      lambda = std::min(1.0, 2 * lambda);
+    } else {
+      lambda /= 2;
+    }
+  }
+  m.center = c;
+  m.normal = n;
+  m.value = value;
+}
+
+template <typename E>
+Morphological_projection Morphological_projector<E>::project(const Vector3& x) const {
+  Morphological_projection r;
+  Vector3 seeds[Morphological_projection::max_modes];
+  const int n = global_seeds(x, seeds, params_.number_of_seeds);
+  Fit f;
+  fit(x, seeds, n, f);
+  r.projections = 1;
+  if (f.best < 0) {
+    r.point = x;
+    return r;
+  }
+  r.point = step(x, f);
+  r.center = f.modes[f.best].center;
+  const Vector3 g = element_.gradient_at(r.center, r.point);
+  r.normal = sign_ * g.normalized();
+  r.number_of_modes = f.n;
+  r.modes = f.modes;
+  r.status = Morphological_projection_status::converged;
+  return r;
+}
+
+template <typename E>
+Morphological_projection Morphological_projector<E>::project_converged(const Vector3& x0) const {
+  Morphological_projection r;
+  Vector3 seeds[Morphological_projection::max_modes];
+  int n_seeds = global_seeds(x0, seeds, params_.number_of_seeds);
+  Vector3 x = x0;
+  Fit f;
+  bool converged = false;
+  int restarts = 0;
+  for (int it = 0; it < params_.max_iterations; ++it) {
+    fit(x, seeds, n_seeds, f);
+    ++r.projections;
+    if (f.best < 0) {
+      r.point = x;
+      r.status = Morphological_projection_status::undefined;
+      return r;
+    }
+    const Vector3 next = step(x, f);
+    const double moved = (next - x).norm();
+    x = next;
+    // Warm start: the next fit starts from this one's modes.
+    n_seeds = f.n;
+    for (int j = 0; j < f.n; ++j) seeds[j] = f.modes[j].center;
+    if (moved < tol_) {
+      // A fresh global search must not find an element reaching closer than the fitted one; otherwise
+      // the warm start lost the global minimiser (Eq. 11): restart from fresh seeds (once).
+      Vector3 arg;
+      const double v = coarse_minimum(x, &arg);
+      if (restarts == 0 && v < f.modes[f.best].value - 0.25 * sigma_) {
+        ++restarts;
+        n_seeds = global_seeds(x, seeds, params_.number_of_seeds);
+        continue;
+      }
+      converged = true;
+      break;
+    }
+  }
+  r.point = x;
+  if (!converged) {
+    r.status = Morphological_projection_status::not_converged;
+    return r;
+  }
+  // Polish. x must end on the boundary of the union of the elements placed on the surface: on the element
+  // of lowest value among the modes, inside no other. Each round moves the modes' centres to the surface's
+  // minimisers of B_c(x) (refine_center), projects x onto the lowest element (Newton steps, alternating at a
+  // crease), then looks for a region of the surface no mode represents whose element may still contain x
+  // (a mode the seeds missed): if its refined centre does contain x it joins the modes.
+  const bool snap = params_.snap_to_surface && surface_ != nullptr;
+  const double inside_tolerance = 1e-3 * spacing_ + tol_;
+  // How much the best sample of a region may exceed the region's minimum: second order for a ball, first
+  // order for elements touching the surface with a vertex or an edge.
+  const double sample_margin = E::is_euclidean_ball ? 2 * spacing_ * spacing_ / element_.scale()
+                                                    : element_.max_gradient_norm() * spacing_;
+  bool clean = false;
+  for (int round = 0; round < 6 && !clean; ++round) {
+    if (snap)
+      for (int j = 0; j < f.n; ++j) refine_center(x, f.modes[j]);
+    const Vector3 before = x;
+    double vb = std::numeric_limits<double>::infinity();
+    for (int it = 0; it < 16; ++it) {
+      int best = 0;
+      vb = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < f.n; ++j) {
+        const double v = element_.value_at(f.modes[j].center, x);
+        if (v < vb) vb = v, best = j;
+      }
+      f.best = best;
+      if (std::abs(vb) < tol_) break;
+      const Vector3 g = element_.gradient_at(f.modes[best].center, x);
+      const double gn = g.norm();
+      if (!(gn > 0)) break;
+      x -= (vb / gn) * (g / gn);
+    }
+    std::size_t arg = 0;
+    Morphological_mode extra;
+    bool add = false;
+    if (unrepresented_minimum(x, f, sample_margin, arg) < sample_margin) {
+      extra.center = points_[arg];
+      extra.normal = normals_[arg];
+      extra.best_sample = arg;
+      extra.value = element_.value_at(extra.center, x);
+      if (snap) refine_center(x, extra);
+      add = extra.value < -inside_tolerance;
+    }
+    if (!add) {
+      clean = (x - before).norm() < tol_ + 1e-3 * spacing_ && std::abs(vb) < inside_tolerance;
+      continue;
+    }
+    if (f.n < Morphological_projection::max_modes) {
+      f.modes[f.n++] = extra;
+    } else {
+      // Replace the mode farthest from x under the element distance.
+      int worst = 0;
+      for (int j = 1; j < f.n; ++j)
+        if (element_.value_at(f.modes[j].center, x) > element_.value_at(f.modes[worst].center, x)) worst = j;
+      f.modes[worst] = extra;
+    }
+  }
+  r.point = x;
+  for (int j = 0; j < f.n; ++j) f.modes[j].value = element_.value_at(f.modes[j].center, x);
+  const Morphological_mode& m = f.modes[f.best];
+  r.center = m.center;
+  r.number_of_modes = f.n;
+  r.modes = f.modes;
+  const Vector3 g = element_.gradient_at(m.center, x);
+  r.normal = sign_ * g.normalized();
+  // The result must lie on the requested crust: outside the shape for a dilation, inside for an erosion.
+  if (!clean)
+    r.status = Morphological_projection_status::not_converged;
+  else if (behind_nearest_sample(x))
+    r.status = Morphological_projection_status::wrong_side;
+  else
+    r.status = Morphological_projection_status::converged;
+  return r;
+}
+
+}  // namespace pmorph
+
+#endif  // PMORPH_MORPHOLOGY_INTERNAL_MORPHOLOGICAL_PROJECTION_IMPL_H

@@ -1,0 +1,144 @@
+// pmorph internal: implementation of sample_morphology (the library's models are compiled in src/lib).
+#ifndef PMORPH_MORPHOLOGY_INTERNAL_MORPHOLOGY_SAMPLING_IMPL_H
+#define PMORPH_MORPHOLOGY_INTERNAL_MORPHOLOGY_SAMPLING_IMPL_H
+
+#include <pmorph/error.h>
+#include <pmorph/internal/parallel.h>
+#include <pmorph/morphology/internal/poisson_disk.h>
+
+#include <CGAL/tags.h>
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace pmorph {
+namespace internal {
+
+inline std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+}  // namespace internal
+
+template <typename Element>
+Morphology_report sample_morphology(const Point_set_surface& surface, const Element& element, Morphology_side side,
+                                    const Morphology_sampling_parameters& parameters, Oriented_point_cloud& output) {
+  using Clock = std::chrono::steady_clock;
+  Morphology_report report;
+  output = Oriented_point_cloud();
+  const Morphological_projector<Element> projector(surface, element, side, parameters.projection);
+  const double h = parameters.spacing > 0
+                       ? parameters.spacing
+                       : std::min(projector.mean_sample_spacing() / 2, element.scale() / 2);
+  if (!(h > 0) || !std::isfinite(h))
+    throw Parameter_error("spacing: must be positive and finite (got " + std::to_string(parameters.spacing) + ")");
+  report.spacing = h;
+  const Oriented_point_cloud& samples = surface.samples();
+
+  std::vector<Morphological_projection> results;
+  // Projects every start point with P^inf into its own slot (deterministic whatever the threads).
+  auto project_all = [&](const std::vector<Vector3>& starts, double p0, double p1) {
+    results.assign(starts.size(), Morphological_projection());
+    Progress_callback callback;
+    if (parameters.callback)
+      callback = [&](double f) { return parameters.callback(p0 + (p1 - p0) * f); };
+    auto body = [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) results[i] = projector.project_converged(starts[i]);
+    };
+    const auto t0 = Clock::now();
+    const bool ok = parameters.parallel ? internal::chunked_for<CGAL::Parallel_tag>(starts.size(), body, callback, 64)
+                                        : internal::chunked_for<CGAL::Sequential_tag>(starts.size(), body, callback, 64);
+    report.projection_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    report.number_of_candidates += starts.size();
+    for (const Morphological_projection& r : results) {
+      report.number_of_projections += std::size_t(r.projections);
+      if (r.status == Morphological_projection_status::not_converged) ++report.not_converged;
+      if (r.status == Morphological_projection_status::wrong_side) ++report.wrong_side;
+      if (r.status == Morphological_projection_status::undefined) ++report.undefined;
+    }
+    return ok;
+  };
+
+  internal::Poisson_disk_grid accepted(h);
+  std::vector<std::size_t> front;
+  auto accept_results = [&]() {
+    for (const Morphological_projection& r : results) {
+      if (r.status != Morphological_projection_status::converged || !accepted.try_insert(r.point)) continue;
+      front.push_back(output.size());
+      output.push_back(r.point, r.normal);
+    }
+  };
+  auto finish_rate = [&]() {
+    report.projections_per_second =
+        report.projection_seconds > 0 ? double(report.number_of_projections) / report.projection_seconds : 0;
+  };
+  auto cancelled = [&]() {
+    output = Oriented_point_cloud();
+    report.status = Morphology_status::cancelled;
+    report.message = "cancelled by the callback";
+    finish_rate();
+    return report;
+  };
+
+  // 1. The input samples, thinned to the spacing, offset by the element's support point along their normal.
+  {
+    internal::Poisson_disk_grid thinning(h);
+    std::vector<Vector3> starts;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (thinning.try_insert(samples.points[i])) starts.push_back(projector.offset_seed(i));
+    if (!project_all(starts, 0.0, 0.5)) return cancelled();
+    accept_results();
+  }
+
+  // 2. Grow over what the offsets missed: rings of six candidates around every newly accepted point.
+  const double ring = 1.5 * h;
+  const double two_pi = 2 * std::acos(-1.0);
+  const int max_rounds = 100000;
+  while (!front.empty() && report.rounds < max_rounds) {
+    ++report.rounds;
+    internal::Poisson_disk_grid proposed(0.75 * h);
+    std::vector<Vector3> starts;
+    for (std::size_t a : front) {
+      const Vector3& p = output.points[a];
+      const Vector3& n = output.normals[a];
+      const Vector3 t1 = (std::abs(n.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY()).cross(n).normalized();
+      const Vector3 t2 = n.cross(t1);
+      const double phase =
+          double(internal::splitmix64(parameters.random_seed ^ (std::uint64_t(a) * 0x9E3779B97F4A7C15ull)) >> 11) *
+          (1.0 / 9007199254740992.0) * (two_pi / 6);
+      for (int k = 0; k < 6; ++k) {
+        const double t = phase + k * two_pi / 6;
+        const Vector3 y = p + ring * (std::cos(t) * t1 + std::sin(t) * t2);
+        if (accepted.is_covered(y) || !proposed.try_insert(y)) continue;
+        starts.push_back(y);
+      }
+    }
+    front.clear();
+    if (starts.empty()) break;
+    const double done = 1 - std::pow(0.8, report.rounds - 1), next = 1 - std::pow(0.8, report.rounds);
+    if (!project_all(starts, 0.5 + 0.5 * done, 0.5 + 0.5 * next)) return cancelled();
+    accept_results();
+  }
+  if (parameters.callback && !parameters.callback(1.0)) return cancelled();
+
+  report.number_of_points = output.size();
+  finish_rate();
+  if (output.empty()) {
+    report.status = Morphology_status::empty_result;
+    report.message = side == Morphology_side::erosion
+                         ? "the erosion is empty: the element does not fit anywhere inside the shape"
+                         : "the dilation produced no point (no projection converged)";
+  }
+  return report;
+}
+
+}  // namespace pmorph
+
+#endif  // PMORPH_MORPHOLOGY_INTERNAL_MORPHOLOGY_SAMPLING_IMPL_H

@@ -1,0 +1,207 @@
+// Dilation and erosion (Sec. 3.3-3.4) against closed-form results: every output point is checked with the
+// exact distance function of the expected shape, and the expected surface must be covered.
+#include <pmorph/morphology/morphology_sampling.h>
+
+#include <pmorph/internal/neighbor_search.h>
+
+#include "analytic_surfaces.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <random>
+
+using namespace pmorph;
+using pmorph_test::Analytic_surface;
+
+namespace {
+
+struct Check {
+  double max_error = 0, rms_error = 0, max_normal_angle_cos = 1, coverage_max = 0;
+};
+
+// Every output point against the signed distance `f` of the exact result (0 on it, gradient = normal);
+// `reference` points sampled on the exact result must each have an output point nearby.
+Check check(const Oriented_point_cloud& out, const std::function<double(const Vector3&)>& f,
+            const std::vector<Vector3>& reference) {
+  Check c;
+  double sum = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const double e = std::abs(f(out.points[i]));
+    c.max_error = std::max(c.max_error, e);
+    sum += e * e;
+    const double h = 1e-6;
+    Vector3 g;
+    for (int a = 0; a < 3; ++a) {
+      Vector3 p = out.points[i], m = out.points[i];
+      p[a] += h;
+      m[a] -= h;
+      g[a] = (f(p) - f(m)) / (2 * h);
+    }
+    if (g.norm() > 0.5) c.max_normal_angle_cos = std::min(c.max_normal_angle_cos, g.normalized().dot(out.normals[i]));
+  }
+  c.rms_error = out.size() ? std::sqrt(sum / double(out.size())) : 0;
+  if (!out.empty()) {
+    const internal::Neighbor_search search(out.points);
+    for (const Vector3& r : reference)
+      c.coverage_max = std::max(c.coverage_max, (search.point(search.nearest(r)) - r).norm());
+  }
+  return c;
+}
+
+// Reference points on a surface given by its closest-point map, from many directions around it.
+std::vector<Vector3> reference_points(const std::function<Vector3(const Vector3&)>& closest, double radius, int n) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g;
+  std::vector<Vector3> r;
+  for (int i = 0; i < n; ++i) r.push_back(closest(radius * Vector3(g(rng), g(rng), g(rng)).normalized()));
+  return r;
+}
+
+Vector3 box_closest(const Vector3& y, const Vector3& half) {
+  Vector3 c;
+  pmorph_test::box_distance(y, half, &c);
+  return c;
+}
+
+Morphology_sampling_parameters sampling(double spacing, bool parallel = true) {
+  Morphology_sampling_parameters p;
+  p.spacing = spacing;
+  p.parallel = parallel;
+  return p;
+}
+
+}  // namespace
+
+TEST(Morphology, SphereDilatedAndErodedByABallIsASphere) {
+  const double R = 1.0, s = 0.3, h = 0.04;
+  const Analytic_surface sphere(Analytic_surface::sphere, Vector3(R, R, R), pmorph_test::sample_sphere(R, 6000), 0.1);
+  for (Morphology_side side : {Morphology_side::dilation, Morphology_side::erosion}) {
+    const double r = side == Morphology_side::dilation ? R + s : R - s;
+    Oriented_point_cloud out;
+    const Morphology_report rep = sample_morphology(sphere, Ball_element(s), side, sampling(h), out);
+    ASSERT_EQ(rep.status, Morphology_status::success) << rep.message;
+    const Check c = check(out, [&](const Vector3& x) { return x.norm() - r; },
+                          reference_points([&](const Vector3& y) { return Vector3(r * y.normalized()); }, 1, 3000));
+    EXPECT_LT(c.max_error, 1e-6) << to_string(side);
+    EXPECT_GT(c.max_normal_angle_cos, 0.9999);
+    EXPECT_LT(c.coverage_max, 2 * h);
+    EXPECT_GT(rep.number_of_projections, out.size());
+    // Poisson-disk output: no two points closer than the spacing.
+    const internal::Neighbor_search search(out.points);
+    std::vector<std::size_t> idx;
+    std::vector<double> d2;
+    double closest = 1e9;
+    for (const Vector3& p : out.points) {
+      search.k_nearest(p, 2, idx, d2);
+      closest = std::min(closest, std::sqrt(d2[1]));
+    }
+    EXPECT_GE(closest, h * (1 - 1e-9));
+  }
+}
+
+TEST(Morphology, ErosionThatConsumesTheShapeIsEmpty) {
+  const Analytic_surface sphere(Analytic_surface::sphere, Vector3(1, 1, 1), pmorph_test::sample_sphere(1, 3000), 0.1);
+  Oriented_point_cloud out;
+  const Morphology_report rep = sample_morphology(sphere, Ball_element(1.3), Morphology_side::erosion, sampling(0.08), out);
+  EXPECT_EQ(rep.status, Morphology_status::empty_result);
+  EXPECT_TRUE(out.empty());
+  EXPECT_FALSE(rep.message.empty());
+}
+
+TEST(Morphology, CubeDilatedByABallIsARoundedBox) {
+  const Vector3 half(1, 1, 1);
+  const double s = 0.3, h = 0.04;
+  const Analytic_surface cube(Analytic_surface::box, half, pmorph_test::sample_box(half, 0.03), 0.1);
+  Oriented_point_cloud out;
+  const Morphology_report rep = sample_morphology(cube, Ball_element(s), Morphology_side::dilation, sampling(h), out);
+  ASSERT_EQ(rep.status, Morphology_status::success) << rep.message;
+  const auto closest = [&](const Vector3& y) {
+    const Vector3 c = box_closest(y, half);
+    return Vector3(c + s * (y - c).normalized());
+  };
+  const Check c = check(out, [&](const Vector3& x) { return pmorph_test::rounded_box_distance(x, half, s); },
+                        reference_points(closest, 3, 4000));
+  EXPECT_LT(c.max_error, 2e-3);
+  EXPECT_LT(c.rms_error, 5e-4);
+  EXPECT_GT(c.max_normal_angle_cos, 0.99);
+  EXPECT_LT(c.coverage_max, 2 * h);
+}
+
+TEST(Morphology, CubeDilatedByACubeIsACube) {
+  const Vector3 half(1, 1, 1);
+  const double s = 0.3, h = 0.04;
+  const Analytic_surface cube(Analytic_surface::box, half, pmorph_test::sample_box(half, 0.03), 0.1);
+  Oriented_point_cloud out;
+  const Morphology_report rep = sample_morphology(cube, Cube_element(s), Morphology_side::dilation, sampling(h), out);
+  ASSERT_EQ(rep.status, Morphology_status::success) << rep.message;
+  const Vector3 big = half + Vector3::Constant(s);
+  const Check c = check(out, [&](const Vector3& x) { return pmorph_test::box_distance(x, big); },
+                        reference_points([&](const Vector3& y) { return box_closest(y, big); }, 3, 4000));
+  EXPECT_LT(c.max_error, 1e-3);
+  EXPECT_LT(c.coverage_max, 2 * h);
+}
+
+TEST(Morphology, CubeErodedByAnOctahedronIsASmallerCube) {
+  // x + B inside the box iff the octahedron's vertices x +- s e_k are: |x_k| <= 1 - s.
+  const Vector3 half(1, 1, 1);
+  const double s = 0.3, h = 0.04;
+  const Analytic_surface cube(Analytic_surface::box, half, pmorph_test::sample_box(half, 0.03), 0.1);
+  Oriented_point_cloud out;
+  const Morphology_report rep = sample_morphology(cube, Octahedron_element(s), Morphology_side::erosion, sampling(h), out);
+  ASSERT_EQ(rep.status, Morphology_status::success) << rep.message;
+  const Vector3 small = half - Vector3::Constant(s);
+  const Check c = check(out, [&](const Vector3& x) { return pmorph_test::box_distance(x, small); },
+                        reference_points([&](const Vector3& y) { return box_closest(y, small); }, 3, 4000));
+  EXPECT_LT(c.max_error, 1e-3);
+  EXPECT_LT(c.coverage_max, 2 * h);
+}
+
+TEST(Morphology, CubeDilatedByAnOctahedron) {
+  // {x : L1 distance to the box <= s}: sum_k max(|x_k| - 1, 0) = s on the boundary.
+  const Vector3 half(1, 1, 1);
+  const double s = 0.3, h = 0.04;
+  const Analytic_surface cube(Analytic_surface::box, half, pmorph_test::sample_box(half, 0.03), 0.1);
+  Oriented_point_cloud out;
+  const Morphology_report rep = sample_morphology(cube, Octahedron_element(s), Morphology_side::dilation, sampling(h), out);
+  ASSERT_EQ(rep.status, Morphology_status::success) << rep.message;
+  // The L1 distance is not Euclidean: compare with the Euclidean distance of each point to the exact
+  // boundary, found by bisection along the ray from the centre (the set is star-shaped about it).
+  const auto l1 = [&](const Vector3& x) { return (x.cwiseAbs() - half).cwiseMax(0.0).sum() - s; };
+  const auto on_boundary = [&](const Vector3& dir) {
+    double lo = 0, hi = 5;
+    for (int i = 0; i < 80; ++i) {
+      const double mid = (lo + hi) / 2;
+      (l1(mid * dir) > 0 ? hi : lo) = mid;
+    }
+    return Vector3(lo * dir);
+  };
+  double max_error = 0;
+  for (const Vector3& p : out.points) max_error = std::max(max_error, (on_boundary(p.normalized()) - p).norm());
+  EXPECT_LT(max_error, 2e-3);
+  const Check c = check(out, l1, reference_points([&](const Vector3& y) { return on_boundary(y.normalized()); }, 1, 4000));
+  EXPECT_LT(c.coverage_max, 2 * h);
+}
+
+TEST(Morphology, DeterministicWithOneAndTwoThreads) {
+  const Vector3 half(1, 1, 1);
+  const Analytic_surface cube(Analytic_surface::box, half, pmorph_test::sample_box(half, 0.05), 0.15);
+  Oriented_point_cloud a, b;
+  sample_morphology(cube, Ball_element(0.2), Morphology_side::dilation, sampling(0.06, false), a);
+  sample_morphology(cube, Ball_element(0.2), Morphology_side::dilation, sampling(0.06, true), b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.points[i], b.points[i]);
+    ASSERT_EQ(a.normals[i], b.normals[i]);
+  }
+}
+
+TEST(Morphology, CallbackCancels) {
+  const Analytic_surface sphere(Analytic_surface::sphere, Vector3(1, 1, 1), pmorph_test::sample_sphere(1, 3000), 0.1);
+  Morphology_sampling_parameters p = sampling(0.03);
+  p.callback = [](double) { return false; };
+  Oriented_point_cloud out;
+  const Morphology_report rep = sample_morphology(sphere, Ball_element(0.2), Morphology_side::dilation, p, out);
+  EXPECT_EQ(rep.status, Morphology_status::cancelled);
+  EXPECT_TRUE(out.empty());
+}

@@ -4,10 +4,17 @@
 
 #include <pmorph/internal/neighbor_search.h>
 
+#include <pmorph/io/read_triangle_mesh.h>
+#include <pmorph/sampling/mesh_sampling.h>
+
 #include "analytic_surfaces.h"
+#include "mesh_offset_reference.h"
+#include "test_data.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <random>
 
@@ -204,4 +211,44 @@ TEST(Morphology, CallbackCancels) {
   const Morphology_report rep = sample_morphology(sphere, Ball_element(0.2), Morphology_side::dilation, p, out);
   EXPECT_EQ(rep.status, Morphology_status::cancelled);
   EXPECT_TRUE(out.empty());
+}
+
+// fandisk (sharp creases, concave and convex parts) sampled, dilated and eroded by a ball: every output point
+// must be at distance s outside (inside) the mesh, and the exact offset surface must be covered.
+TEST(Morphology, FandiskBallDilationAndErosionAgainstTheMesh) {
+  PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
+  const Triangle_mesh mesh = read_triangle_mesh(path);
+  const pmorph_test::Mesh_offset_reference reference(mesh);
+  const double diagonal = reference.diagonal();
+  Mesh_sampling_options sampling_options;
+  sampling_options.spacing_fraction = 0.006;
+  const Oriented_point_cloud input = sample_triangle_mesh(mesh, sampling_options);
+  const auto surface = make_point_set_surface(Surface_kind::apss, input, Pss_parameters());
+  const double s = 0.04 * diagonal, h = 0.008 * diagonal;
+  for (Morphology_side side : {Morphology_side::dilation, Morphology_side::erosion}) {
+    const double offset = side == Morphology_side::dilation ? s : -s;
+    Oriented_point_cloud out;
+    const Morphology_report rep = sample_morphology(*surface, Ball_element(s), side, sampling(h), out);
+    ASSERT_EQ(rep.status, Morphology_status::success) << rep.message;
+    std::vector<double> errors;
+    for (const Vector3& p : out.points) errors.push_back(std::abs(reference.signed_distance(p) - offset) / diagonal);
+    std::sort(errors.begin(), errors.end());
+    double sum = 0;
+    for (double e : errors) sum += e * e;
+    const double rms = std::sqrt(sum / double(errors.size()));
+    const double p99 = errors[std::size_t(0.99 * double(errors.size() - 1))];
+    RecordProperty(to_string(side) + "_rms", std::to_string(rms));
+    std::printf("fandisk %s: %zu points, error / diagonal: RMS %.2e, p99 %.2e, max %.2e\n", to_string(side).c_str(),
+                out.size(), rms, p99, errors.back());
+    // CI size (input spacing 0.6 %, twice the benchmark's): bounds are the benchmark goals scaled by 2-3.
+    EXPECT_LT(rms, 5e-4);
+    EXPECT_LT(p99, 2e-3);
+    EXPECT_LT(errors.back(), 6e-3);
+    const std::vector<Vector3> ref = reference.offset_surface_points(input, offset, 2);
+    ASSERT_GT(ref.size(), input.size() / 10);
+    const internal::Neighbor_search search(out.points);
+    double coverage = 0;
+    for (const Vector3& r : ref) coverage = std::max(coverage, (search.point(search.nearest(r)) - r).norm());
+    EXPECT_LT(coverage, 2 * h);
+  }
 }

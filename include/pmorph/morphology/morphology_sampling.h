@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace pmorph {
 
@@ -49,14 +50,17 @@ struct Morphology_report {
 /// every accepted point proposes six points on a ring of radius 1.5 spacing in its tangent plane (rotated
 /// by a random phase from `random_seed`), those not yet covered are projected and thinned, until no new
 /// point is accepted. The result is deterministic for a seed, with any number of threads.
+/// `centers`, when given, receives the fitted element centre c* of every output point (the PSE centroids
+/// the morphological sampler of Sec. 3.5 measures its 6D distances with).
 template <typename Element>
 Morphology_report sample_morphology(const Point_set_surface& surface, const Element& element, Morphology_side side,
-                                    const Morphology_sampling_parameters& parameters, Oriented_point_cloud& output);
+                                    const Morphology_sampling_parameters& parameters, Oriented_point_cloud& output,
+                                    std::vector<Vector3>* centers = nullptr);
 
 /// Run-time element: dispatches once to the compiled loop of its model.
 Morphology_report sample_morphology(const Point_set_surface& surface, const Any_structuring_element& element,
                                     Morphology_side side, const Morphology_sampling_parameters& parameters,
-                                    Oriented_point_cloud& output);
+                                    Oriented_point_cloud& output, std::vector<Vector3>* centers = nullptr);
 
 }  // namespace pmorph
 
@@ -64,15 +68,15 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Any_
 
 namespace pmorph {
 extern template Morphology_report sample_morphology<Ball_element>(const Point_set_surface&, const Ball_element&,
-    Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&);
+    Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&, std::vector<Vector3>*);
 extern template Morphology_report sample_morphology<Cube_element>(const Point_set_surface&, const Cube_element&,
-    Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&);
+    Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&, std::vector<Vector3>*);
 extern template Morphology_report sample_morphology<Octahedron_element>(const Point_set_surface&,
-    const Octahedron_element&, Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&);
+    const Octahedron_element&, Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&, std::vector<Vector3>*);
 extern template Morphology_report sample_morphology<Lp_ball_element>(const Point_set_surface&, const Lp_ball_element&,
-    Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&);
+    Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&, std::vector<Vector3>*);
 extern template Morphology_report sample_morphology<Point_sampled_element>(const Point_set_surface&,
-    const Point_sampled_element&, Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&);
+    const Point_sampled_element&, Morphology_side, const Morphology_sampling_parameters&, Oriented_point_cloud&, std::vector<Vector3>*);
 }  // namespace pmorph
 
 #endif  // PMORPH_MORPHOLOGY_MORPHOLOGY_SAMPLING_H

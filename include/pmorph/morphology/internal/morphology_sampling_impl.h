@@ -29,10 +29,12 @@ inline std::uint64_t splitmix64(std::uint64_t x) {
 
 template <typename Element>
 Morphology_report sample_morphology(const Point_set_surface& surface, const Element& element, Morphology_side side,
-                                    const Morphology_sampling_parameters& parameters, Oriented_point_cloud& output) {
+                                    const Morphology_sampling_parameters& parameters, Oriented_point_cloud& output,
+                                    std::vector<Vector3>* centers) {
   using Clock = std::chrono::steady_clock;
   Morphology_report report;
   output = Oriented_point_cloud();
+  if (centers) centers->clear();
   const Morphological_projector<Element> projector(surface, element, side, parameters.projection);
   const double h = parameters.spacing > 0
                        ? parameters.spacing
@@ -73,6 +75,7 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
       if (r.status != Morphological_projection_status::converged || !accepted.try_insert(r.point)) continue;
       front.push_back(output.size());
       output.push_back(r.point, r.normal);
+      if (centers) centers->push_back(r.center);
     }
   };
   auto finish_rate = [&]() {
@@ -81,6 +84,7 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   };
   auto cancelled = [&]() {
     output = Oriented_point_cloud();
+    if (centers) centers->clear();
     report.status = Morphology_status::cancelled;
     report.message = "cancelled by the callback";
     finish_rate();

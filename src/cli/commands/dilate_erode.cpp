@@ -1,0 +1,120 @@
+// `pmorph dilate|erode IN -o OUT --se SE --size S [--spacing H] [--surface KIND]`: a sampling of the
+// dilation / erosion of a point cloud by a structuring element (one call to sample_morphology).
+#include "cli.h"
+#include "io_options.h"
+
+#include <pmorph/mean_spacing.h>
+#include <pmorph/morphology/morphology_sampling.h>
+
+#include <chrono>
+#include <memory>
+
+namespace pmorph::cli {
+namespace {
+
+struct Morphology_options {
+  std::string input, output, element = "sphere", size, spacing, surface = "apss", pss_scale;
+  Input_options in;
+  Output_options out;
+};
+
+double bbox_diagonal(const Oriented_point_cloud& cloud) {
+  Vector3 lo = cloud.points.front(), hi = lo;
+  for (const Vector3& p : cloud.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return (hi - lo).norm();
+}
+
+Command make_command(Morphology_side side) {
+  const std::string name = side == Morphology_side::dilation ? "dilate" : "erode";
+  return {name,
+          side == Morphology_side::dilation ? "Dilate a point cloud by a structuring element (sampled result)"
+                                            : "Erode a point cloud by a structuring element (sampled result)",
+          [side, name](CLI::App& sub, Context&) {
+            auto o = std::make_shared<Morphology_options>();
+            sub.add_option("input", o->input, "Input point cloud (normals needed; meshes are sampled)")->required();
+            sub.add_option("-o,--output", o->output, "Output point cloud (.ply .xyz .pwn), with normals")->required();
+            sub.add_option("--se", o->element, "Structuring element: sphere, cube, octahedron, lp:P (P >= 1), points:FILE")
+                ->capture_default_str();
+            sub.add_option("--size", o->size,
+                           "Element scale s (sphere radius, cube half side; points:FILE: bounding radius), "
+                           "absolute or % of the input's bounding-box diagonal")
+                ->required();
+            sub.add_option("--spacing", o->spacing,
+                           "Output spacing, absolute or %; default: half the input's mean spacing, at most s/2");
+            sub.add_option("--surface", o->surface, "Point set surface of the input: spss, apss, rimls, imls")
+                ->capture_default_str();
+            sub.add_option("--pss-scale", o->pss_scale, "PSS kernel support, absolute or %; default: automatic");
+            add_input_options(sub, o->in);
+            add_output_options(sub, o->out);
+            return std::function<int(Context&)>([o, side, name](Context& ctx) {
+              check_output_path(o->output);
+              const Size_value size = parse_size(o->size, "--size");
+              const Surface_kind kind = surface_kind_from_string(o->surface, "--surface");
+              Oriented_point_cloud cloud = load_points(ctx, o->input, o->in);
+              if (!cloud.has_normals()) throw Input_error(o->input + ": the points have no normals");
+              const double diagonal = bbox_diagonal(cloud);
+              const double s = size.resolve(diagonal);
+              Pss_parameters pss;
+              if (!o->pss_scale.empty()) pss.scale = parse_size(o->pss_scale, "--pss-scale").resolve(diagonal);
+              Morphology_sampling_parameters parameters;
+              const double mean_spacing = estimate_mean_spacing(cloud);
+              parameters.spacing = o->spacing.empty() ? std::min(mean_spacing / 2, s / 2)
+                                                      : parse_size(o->spacing, "--spacing").resolve(diagonal);
+              parameters.random_seed = ctx.seed;
+              parameters.parallel = ctx.threads != 1;
+              parameters.callback = ctx.progress(name);
+
+              Any_structuring_element element = Ball_element(s);
+              const std::string prefix = "points:";
+              if (o->element.rfind(prefix, 0) == 0) {
+                Input_options element_input = o->in;
+                element_input.require_normals = false;
+                const Oriented_point_cloud shape =
+                    load_points(ctx, o->element.substr(prefix.size()), element_input, "element");
+                element = Point_sampled_element(shape, s);
+              } else {
+                element = make_structuring_element(o->element, s, "--se");
+              }
+
+              const auto start = std::chrono::steady_clock::now();
+              const auto surface = make_point_set_surface(kind, cloud, pss);
+              Oriented_point_cloud result;
+              const Morphology_report report = sample_morphology(*surface, element, side, parameters, result);
+              const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+              ctx.report["morphology"] = {{"operation", name},
+                                          {"element", name_of(element)},
+                                          {"size", s},
+                                          {"size_given", size.str()},
+                                          {"spacing", report.spacing},
+                                          {"surface", to_string(kind)},
+                                          {"pss_support", surface->support()},
+                                          {"status", to_string(report.status)},
+                                          {"message", report.message},
+                                          {"points", report.number_of_points},
+                                          {"projections", report.number_of_projections},
+                                          {"projections_per_second", report.projections_per_second},
+                                          {"projection_seconds", report.projection_seconds},
+                                          {"starting_points", report.number_of_candidates},
+                                          {"not_converged", report.not_converged},
+                                          {"wrong_side", report.wrong_side},
+                                          {"growing_rounds", report.rounds},
+                                          {"seconds", seconds}};
+              if (report.status == Morphology_status::cancelled) {
+                ctx.warn(name + ": interrupted, nothing written");
+                return 130;
+              }
+              if (report.status == Morphology_status::empty_result) ctx.warn(name + ": " + report.message);
+              ctx.info(name + ": " + std::to_string(report.number_of_points) + " points, " +
+                       std::to_string(report.number_of_projections) + " morphological projections (" +
+                       std::to_string(std::lround(report.projections_per_second)) + "/s)");
+              save_points(ctx, o->output, result, o->out.ascii);
+              return 0;
+            });
+          }};
+}
+
+const bool registered_dilate = register_command(make_command(Morphology_side::dilation));
+const bool registered_erode = register_command(make_command(Morphology_side::erosion));
+
+}  // namespace
+}  // namespace pmorph::cli

@@ -71,12 +71,14 @@ class Analytic_surface : public pmorph::Point_set_surface {
   const pmorph::Oriented_point_cloud& samples() const override { return samples_; }
   pmorph::Surface_kind kind() const override { return pmorph::Surface_kind::imls; }
   double support() const override { return support_; }
+  const pmorph::Pss_parameters& parameters() const override { return parameters_; }
 
  private:
   Shape shape_;
   Vector3 size_;
   pmorph::Oriented_point_cloud samples_;
   double support_;
+  pmorph::Pss_parameters parameters_;
 };
 
 /// A Fibonacci sampling of the sphere of radius r with n points (outward normals).

@@ -2,7 +2,11 @@
 // a cube dilated by a cube (a cube: 12 exact creases, 8 corners), a box dilated by a ball (a rounded box:
 // smooth, no crease at all) and the two sides of a thin sheet (close in space, different element centres).
 #include <pmorph/error.h>
+#include <pmorph/morphology/morphology_sampling.h>
 #include <pmorph/sampling/morphological_sampler.h>
+#include <pmorph/structuring_element/lp_ball.h>
+
+#include "analytic_surfaces.h"
 
 #include <gtest/gtest.h>
 
@@ -311,6 +315,88 @@ TEST(MorphologicalSampler, CurvedCreasesOfACylinder) {
   EXPECT_GE(min_recall, 0.95);
   std::cout << "[ figures  ] capped cylinder, crease radius 12 x QEM radius: " << r.feature_count
             << " feature samples, worst crease distance " << worst << " spacing, min recall " << min_recall << "\n";
+}
+
+// The whole chain on a real dilation: a sampled box (exact surface model) dilated by a cube with
+// pmorph::sample_morphology (dense, spacing σ_p / 3, with the fitted element centres), then Σ: the result is
+// a box with 12 exact creases, which Π_1D* must find.
+TEST(MorphologicalSampler, CreasesOfARealCubeDilation) {
+  const Vector3 half(0.5, 0.4, 0.3);
+  const double s = 0.1, support = 0.08;
+  const double h = pmorph::morphological_spacing(support, s);  // 0.04
+  const pmorph_test::Analytic_surface box(pmorph_test::Analytic_surface::box, half,
+                                          pmorph_test::sample_box(half, 0.02), support);
+  pmorph::Morphology_sampling_parameters dense_parameters;
+  dense_parameters.spacing = h / 3;
+  Morphological_samples dense;
+  const pmorph::Morphology_report report = pmorph::sample_morphology(
+      box, pmorph::Cube_element(s), pmorph::Morphology_side::dilation, dense_parameters, dense.cloud, &dense.centroids);
+  ASSERT_EQ(report.status, pmorph::Morphology_status::success) << report.message;
+  const Morphological_samples r = pmorph::morphological_sample<CGAL::Parallel_tag>(
+      dense, h, pmorph::parameters::centroid_scale(s));
+  const Vector3 big = half + Vector3::Constant(s);
+  std::vector<std::array<Vector3, 2>> edges;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int si = -1; si <= 1; si += 2)
+      for (int sj = -1; sj <= 1; sj += 2) {
+        Vector3 a, b;
+        a[axis] = -big[axis], b[axis] = big[axis];
+        a[(axis + 1) % 3] = b[(axis + 1) % 3] = si * big[(axis + 1) % 3];
+        a[(axis + 2) % 3] = b[(axis + 2) % 3] = sj * big[(axis + 2) % 3];
+        edges.push_back({a, b});
+      }
+  double worst = 0, min_recall = 1;
+  for (std::size_t k = 0; k < r.feature_count; ++k) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& e : edges) d = std::min(d, distance_to_segment(r.cloud.points[k], e[0], e[1]));
+    worst = std::max(worst, d / h);
+  }
+  for (const auto& e : edges) {
+    const int steps = 500;
+    int hit = 0;
+    for (int k = 0; k <= steps; ++k) {
+      const Vector3 q = e[0] + (e[1] - e[0]) * (double(k) / steps);
+      for (std::size_t j = 0; j < r.feature_count; ++j)
+        if ((r.cloud.points[j] - q).norm() <= h) {
+          ++hit;
+          break;
+        }
+    }
+    min_recall = std::min(min_recall, hit / double(steps + 1));
+  }
+  EXPECT_LE(worst, 0.5);
+  EXPECT_GE(min_recall, 0.95);
+  EXPECT_EQ(r.corner_count, 8u);
+  std::cout << "[ figures  ] real cube-by-cube dilation (" << dense.size() << " dense samples): "
+            << r.feature_count << " feature samples, " << r.corner_count << " corners, worst crease distance "
+            << worst << " spacing, min recall " << min_recall << "\n";
+}
+
+// The same box dilated by a ball with sample_morphology: a rounded box, smooth everywhere: no feature
+// sample, and blue noise over the whole surface (area of the rounded box in closed form).
+TEST(MorphologicalSampler, RealBallDilationHasNoCrease) {
+  const Vector3 half(0.5, 0.4, 0.3);
+  const double s = 0.1, support = 0.08;
+  const double h = pmorph::morphological_spacing(support, s);
+  const pmorph_test::Analytic_surface box(pmorph_test::Analytic_surface::box, half,
+                                          pmorph_test::sample_box(half, 0.02), support);
+  pmorph::Morphology_sampling_parameters dense_parameters;
+  dense_parameters.spacing = h / 3;
+  Morphological_samples dense;
+  const pmorph::Morphology_report report = pmorph::sample_morphology(
+      box, pmorph::Ball_element(s), pmorph::Morphology_side::dilation, dense_parameters, dense.cloud, &dense.centroids);
+  ASSERT_EQ(report.status, pmorph::Morphology_status::success) << report.message;
+  const Morphological_samples r = pmorph::morphological_sample<CGAL::Parallel_tag>(
+      dense, h, pmorph::parameters::centroid_scale(s));
+  EXPECT_EQ(r.feature_count, 0u);
+  const Vector3 side = 2 * half;
+  const double area = 2 * (side.x() * side.y() + side.y() * side.z() + side.z() * side.x()) +
+                      2 * pi * s * side.sum() + 4 * pi * s * s;
+  const Blue_noise_quality q = quality(r.cloud.points, r.cloud.points, area);
+  EXPECT_GE(q.relative_radius, 0.65);
+  std::cout << "[ figures  ] real ball dilation (" << dense.size() << " dense samples): " << r.size()
+            << " samples, " << r.feature_count << " feature samples, relative radius " << q.relative_radius
+            << ", mean NN ratio " << q.mean_ratio << "\n";
 }
 
 TEST(MorphologicalSampler, CubeFacesAreBlueNoise) {

@@ -118,7 +118,7 @@ class Morphological_projector {
   double coarse_minimum(const Vector3& x, Vector3* argmin) const;
   double unrepresented_minimum(const Vector3& x, const Fit& fit, double threshold, std::size_t& arg) const;
   bool behind_nearest_sample(const Vector3& x) const;
-  void refine_center(const Vector3& x, Morphological_mode& mode) const;
+  void refine_center(const Vector3& x, Morphological_mode& mode, bool on_surface) const;
 
   Element element_;
   Morphology_side side_;

@@ -291,23 +291,29 @@ double Morphological_projector<E>::coarse_minimum(const Vector3& x, Vector3* arg
 // plane), and back onto the surface; a step that does not lower B_c(x) is halved. Clean samples are on the
 // surface, so the lowest sample also guards sharp input edges, which every PSS rounds.
 template <typename E>
-void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_mode& m) const {
-  const Vector3 sample = points_[m.best_sample];
-  double value = element_.value_at(sample, x);
-  Vector3 c = sample, n = normals_[m.best_sample];
-  for (const Vector3& start : {m.center, sample}) {
-    const Surface_projection sp = surface_->project(start);
-    if (sp.status != Projection_status::converged) continue;
-    const double v = element_.value_at(sp.point, x);
-    if (v < value) value = v, c = sp.point, n = sign_ * sp.normal;
+void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_mode& m, bool on_surface) const {
+  double value = element_.value_at(m.center, x);
+  Vector3 c = m.center, n = m.normal;
+  if (!on_surface) {
+    const Vector3 sample = points_[m.best_sample];
+    value = element_.value_at(sample, x);
+    c = sample, n = normals_[m.best_sample];
+    for (const Vector3& start : {m.center, sample}) {
+      const Surface_projection sp = surface_->project(start);
+      if (sp.status != Projection_status::converged) continue;
+      const double v = element_.value_at(sp.point, x);
+      if (v < value) value = v, c = sp.point, n = sign_ * sp.normal;
+    }
   }
+  // B changes at second order with the tangential position for a ball, at first order otherwise.
+  const double step_tolerance = E::is_euclidean_ball ? std::sqrt(2e-4 * element_.scale() * spacing_) : 1e-3 * spacing_;
   double lambda = 1;
   for (int it = 0; it < 12 && lambda > 1.0 / 16; ++it) {
     const double h = element_.extent_at(c, n);
     if (!(h > 0)) break;
     const Vector3 target = x - ((x - c).dot(n) / h) * element_.support_point_at(c, n);
     const Vector3 trial = c + lambda * (target - c);
-    if ((trial - c).squaredNorm() < tol_ * tol_) break;
+    if ((trial - c).squaredNorm() < step_tolerance * step_tolerance) break;
     const Surface_projection sp = surface_->project(trial);
     if (sp.status != Projection_status::converged) break;
     const double v = element_.value_at(sp.point, x);
@@ -401,7 +407,7 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
   bool clean = false;
   for (int round = 0; round < 6 && !clean; ++round) {
     if (snap)
-      for (int j = 0; j < f.n; ++j) refine_center(x, f.modes[j]);
+      for (int j = 0; j < f.n; ++j) refine_center(x, f.modes[j], round > 0);
     const Vector3 before = x;
     double vb = std::numeric_limits<double>::infinity();
     for (int it = 0; it < 16; ++it) {
@@ -426,7 +432,7 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
       extra.normal = normals_[arg];
       extra.best_sample = arg;
       extra.value = element_.value_at(extra.center, x);
-      if (snap) refine_center(x, extra);
+      if (snap) refine_center(x, extra, false);
       add = extra.value < -inside_tolerance;
     }
     if (!add) {

@@ -504,6 +504,30 @@ TEST(MorphologicalSampler, DeterministicWithOneAndTwoThreads) {
   EXPECT_FALSE(identical(seq, other));
 }
 
+// Degenerate but valid inputs: one point, many copies of one point, a shape far from the origin.
+TEST(MorphologicalSampler, DegenerateInputs) {
+  Morphological_samples one;
+  one.cloud.push_back(Vector3(1, 2, 3), Vector3(0, 0, 1));
+  one.centroids.push_back(Vector3(1, 2, 2.9));
+  EXPECT_EQ(pmorph::morphological_sample(one, 0.1).size(), 1u);
+  Morphological_samples copies;
+  for (int i = 0; i < 500; ++i) {
+    copies.cloud.push_back(Vector3(1, 2, 3), Vector3(0, 0, 1));
+    copies.centroids.push_back(Vector3(1, 2, 2.9));
+  }
+  const Morphological_samples c = pmorph::morphological_sample<CGAL::Parallel_tag>(copies, 0.1);
+  EXPECT_EQ(c.size(), 1u);
+  // Translating the input by 10^6 moves the output along (the 6D metric is translation invariant); a few
+  // samples may change where rounding flips a comparison, so compare the counts.
+  const Morphological_samples near = pmorph::morphological_sample(dilated_cube(0.46, 0.04, 0.02, 2), 0.04);
+  Morphological_samples far = dilated_cube(0.46, 0.04, 0.02, 2);
+  for (Vector3& p : far.cloud.points) p += Vector3::Constant(1e6);
+  for (Vector3& p : far.centroids) p += Vector3::Constant(1e6);
+  const Morphological_samples moved = pmorph::morphological_sample(far, 0.04);
+  EXPECT_NEAR(double(moved.size()), double(near.size()), 0.02 * double(near.size()));
+  EXPECT_EQ(moved.corner_count, near.corner_count);
+}
+
 TEST(MorphologicalSampler, BadInputAndCancellation) {
   Morphological_samples d = dilated_cube(0.46, 0.04, 0.01, 1);
   EXPECT_THROW(pmorph::morphological_sample(d, 0.0), pmorph::Parameter_error);

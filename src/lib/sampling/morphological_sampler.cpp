@@ -668,8 +668,9 @@ Morphological_samples morphological_sample(const Morphological_samples& dense,
       const double r2 = d2.empty() ? 0.0 : d2.back();
       std::size_t same_side = 0;
       for (std::size_t j : nearest) same_side += j != i && dense.cloud.normals[j].dot(dense.cloud.normals[i]) > 0;
+      // No distinct neighbour (a lone point, or copies of one): nothing to thin against, keep it.
       const double per_cell = r2 > 0 ? double(same_side) / (3.14159265358979323846 * r2) * o.spacing * o.spacing
-                                     : std::numeric_limits<double>::infinity();
+                                     : 0.0;
       const double keep = std::min(1.0, candidate_density / per_cell);
       if (double(splitmix64(o.random_seed ^ splitmix64(i ^ 0xC4D1DA7Eull)) >> 11) * 0x1.0p-53 >= keep) continue;
       // Candidates only: the others serve as neighbours (QEM vicinities, kernels) but are never output.
@@ -703,11 +704,14 @@ Morphological_samples morphological_sample(const Morphological_samples& dense,
     const std::size_t i = candidates[k];
     cand_points[k] = points[i], cand_P[k] = P[i], cand_C[k] = C[i], cand_importance[k] = analysis[i].importance;
   }
-  const Cell_grid grid = build_grid(cand_points, fixed_points, o, parallel);
-  Blue_noise_2d blue_noise(grid, cand_P, cand_C, cand_importance, fixed_points, fixed_P, fixed_C, o.random_seed);
-  if (!blue_noise.run(parallel, stage(callback, 0.5, 1.0))) return {};
-  std::vector<std::size_t> kept = blue_noise.kept();
-  for (std::size_t& k : kept) k = candidates[k];
+  std::vector<std::size_t> kept;
+  if (!candidates.empty()) {
+    const Cell_grid grid = build_grid(cand_points, fixed_points, o, parallel);
+    Blue_noise_2d blue_noise(grid, cand_P, cand_C, cand_importance, fixed_points, fixed_P, fixed_C, o.random_seed);
+    if (!blue_noise.run(parallel, stage(callback, 0.5, 1.0))) return {};
+    kept = blue_noise.kept();
+    for (std::size_t& k : kept) k = candidates[k];
+  }
 
   out.cloud.reserve(features.size() + kept.size());
   out.centroids.reserve(features.size() + kept.size());

@@ -38,10 +38,11 @@ namespace {
 
 // Below this share of the normal energy along the middle direction the normals do not spread enough for a
 // visible crease (a plane, or a face sample whose vicinity barely reaches the neighbouring face); above it
-// along the weakest direction too, the vicinity holds a corner. 0.03 keeps creases down to about 20 degrees
-// where each side holds at least a tenth of the vicinity.
+// along the weakest direction too, the vicinity holds a corner. For a crease whose normals differ by φ, with
+// a share f of the vicinity on one side, that energy is about f (1 - f) sin²φ: 0.03 keeps 90° creases from
+// f = 3 %, 30° creases from f = 14 %, and loses creases below about 20°.
 constexpr double opening_share = 0.03;
-// Planes of a sharp feature meet on their line (corner): the RMS distance of the vicinity's tangent planes to
+// Planes of a sharp feature meet on their line (a corner's at their point): the RMS distance of the vicinity's tangent planes to
 // the QEM minimiser must stay below this fraction of σ_p, or the vicinity is curved, not creased.
 constexpr double sharp_residual = 0.1;
 // A sharp feature's normals form tight groups, one per face: normals are grouped greedily within this angle

@@ -66,6 +66,12 @@ struct Collision_result {
 Collision_result collide(const Splat_cloud& a, const Splat_cloud& b, const Camera& camera,
                          const Collision_options& options = Collision_options());
 
+/// The same query for several compression factors from one rasterization (options.compression_factor is
+/// ignored): what the benchmark's rho sweep needs. Each result carries the shared build time.
+std::vector<Collision_result> collide_for_each_compression(const Splat_cloud& a, const Splat_cloud& b,
+                                                           const Camera& camera, const std::vector<double>& factors,
+                                                           const Collision_options& options = Collision_options());
+
 /// Several small clouds against one large one in a single pass: the small ones are rasterized together as
 /// one labelled cloud (at most 64); `colliding_parts[k]` tells whether small cloud k collides with `large`.
 Collision_result collide_many(const Splat_cloud& large, const std::vector<Splat_cloud>& small, const Camera& camera,

@@ -10,6 +10,7 @@
 #include <pmorph/render/camera.h>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace pmorph::internal {
@@ -34,19 +35,34 @@ struct Splat_source {
   const double* transform = nullptr;
 };
 
-/// The fragment lists of all pixels: fragments[offsets[p] .. offsets[p+1]) for pixel p = j * width + i,
-/// sorted by (near, far, point) so that the result does not depend on the thread schedule.
+/// The fragment lists of the pixels of the rectangle [x0, x1) x [y0, y1) that the splats touch (the rest of
+/// the image is empty and costs nothing): fragments[offsets[q] .. offsets[q+1]) for the rectangle's pixel
+/// q, sorted by (near, far, point) so that the result does not depend on the thread schedule. begin/end take
+/// image pixels p = j * width + i.
 struct Fragment_buffer {
   int width = 0;
   int height = 0;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   std::vector<std::uint64_t> offsets;
-  std::vector<Splat_fragment> fragments;
+  std::unique_ptr<Splat_fragment[]> storage;  // not value-initialized: every slot is written by the fill pass
+  Splat_fragment* fragments = nullptr;
+  std::size_t fragment_count = 0;
   std::size_t points_drawn = 0;  // points inside the depth range
 
-  const Splat_fragment* begin(std::size_t pixel) const { return fragments.data() + offsets[pixel]; }
-  const Splat_fragment* end(std::size_t pixel) const { return fragments.data() + offsets[pixel + 1]; }
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+  const Splat_fragment* begin(std::size_t pixel) const { return fragments + offsets[local(pixel)]; }
+  const Splat_fragment* end(std::size_t pixel) const {
+    const std::size_t q = local(pixel);
+    return fragments + (q == npos ? offsets[q] : offsets[q + 1]);
+  }
+  static constexpr std::size_t npos = 0;  // an empty slot: offsets[0] == 0, so begin == end
+  std::size_t local(std::size_t pixel) const {
+    const int i = int(pixel % std::size_t(width)), j = int(pixel / std::size_t(width));
+    if (i < x0 || i >= x1 || j < y0 || j >= y1) return npos;
+    return 1 + std::size_t(j - y0) * std::size_t(x1 - x0) + std::size_t(i - x0);
+  }
   std::size_t memory_bytes() const {
-    return offsets.capacity() * sizeof(std::uint64_t) + fragments.capacity() * sizeof(Splat_fragment);
+    return offsets.capacity() * sizeof(std::uint64_t) + fragment_count * sizeof(Splat_fragment);
   }
 };
 

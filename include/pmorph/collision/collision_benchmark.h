@@ -1,0 +1,45 @@
+// pmorph: the TLDI paper's collision benchmark (Sec. 7) with a k-d tree baseline in the same run.
+#ifndef PMORPH_COLLISION_COLLISION_BENCHMARK_H
+#define PMORPH_COLLISION_COLLISION_BENCHMARK_H
+
+#include <pmorph/internal/parallel.h>
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace pmorph {
+
+/// \ingroup PkgPmorphRef
+struct Collision_benchmark_options {
+  std::vector<std::string> models;  ///< triangle meshes; the points are their vertices unless `points` > 0
+  std::size_t points = 0;           ///< > 0: that many points sampled uniformly by area on each model
+  int distances = 31;               ///< d_i = 3 - 0.1 i, i < distances
+  int steps = 30;                   ///< rotation steps about y and about z at each distance
+  std::vector<double> compression_factors{1.0, 0.5, 0.25, 0.1, 0.05, 0.01, 0.005};
+  int resolution = 1024;
+  bool baseline = true;             ///< the k-d tree rebuilt every frame, in the same run
+  /// Build-time scaling and the dynamic-frame comparison, on the first model sampled at these sizes.
+  std::vector<std::size_t> scaling_sizes{36000, 173000, 544000, 1000000, 2000000};
+  /// Table 3 and the noise study use a reduced pose grid (this many steps per rotation).
+  int reduced_steps = 4;
+  std::vector<int> table3_resolutions{256, 512, 1024};
+  std::vector<double> table3_splat_scales{1.0, 3.0, 5.0};
+  std::vector<double> noise_levels{0.0, 0.25, 0.5, 0.75, 1.0};  ///< sigma = n * mean radius
+  std::string output_directory = ".";  ///< CSV files go there
+  std::uint64_t seed = 0;
+  Progress_callback callback;
+};
+
+/// Runs the benchmark and prints its tables (markdown) on `out`; writes per-distance CSV files
+/// (collision_accuracy_<model>.csv: distance, cases, collisions, FN, FP per rho, TLDI and k-d tree ms)
+/// and collision_scaling.csv. Ground truth: exact triangle-triangle intersection of the two meshes
+/// (AABB tree of A against every triangle of B) or containment of one in the other
+/// (Side_of_triangle_mesh), i.e. CGAL::Polygon_mesh_processing::do_intersect plus the bounded-side test.
+/// Throws Input_error for unreadable models.
+void run_collision_benchmark(const Collision_benchmark_options& options, std::ostream& out);
+
+}  // namespace pmorph
+
+#endif  // PMORPH_COLLISION_COLLISION_BENCHMARK_H

@@ -13,6 +13,7 @@ option(PMORPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PMORPH_BUILD_EXAMPLES "Build the examples (run as tests)" ON)
 option(PMORPH_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(PMORPH_WERROR "Treat warnings in project code as errors" OFF)
+option(PMORPH_FUZZ "Build the libFuzzer targets of the readers (clang only; see scripts/fuzz)" OFF)
 option(PMORPH_SANITIZE "Sanitizers for project code: address;undefined or thread" "")
 
 # CGAL templates compile slowly: reuse objects across clean builds when ccache is there.
@@ -31,6 +32,8 @@ find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 
 include(cmake/pmorph_warnings.cmake)
+# Before any target uses CMAKE_INSTALL_INCLUDEDIR: on a first configure it is only defined from here on.
+include(GNUInstallDirs)
 
 # The library: public headers plus a compiled part (I/O, PNG, the double-precision engines),
 # so that users and our own tests do not re-instantiate the heavy CGAL code in every unit.
@@ -58,6 +61,9 @@ if(PMORPH_BUILD_EXAMPLES)
 endif()
 if(PMORPH_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
+endif()
+if(PMORPH_FUZZ)
+  add_subdirectory(test/fuzz)
 endif()
 
 include(cmake/pmorph_install.cmake)

@@ -5,6 +5,7 @@
 
 #include <pmorph/error.h>
 #include <pmorph/point_cloud.h>
+#include <pmorph/triangle_soup.h>
 
 #include <charconv>
 #include <cmath>
@@ -139,6 +140,12 @@ struct Ply_data {
 };
 /// Parses a PLY file held in `bytes`. `want_faces` keeps the face lists (for meshes).
 Ply_data parse_ply(const std::string& path, const std::string& bytes, bool want_faces);
+
+/// Parses XYZ/PWN text (`x y z` or `x y z nx ny nz` lines); `has_normals` tells which.
+Oriented_point_cloud parse_xyz(const std::string& path, const std::string& text, bool& has_normals);
+
+/// Parses a mesh file held in `bytes`; `ext` (".off", ".obj", ".stl", ".ply") chooses the format.
+Triangle_soup parse_triangle_soup(const std::string& path, const std::string& ext, const std::string& bytes);
 
 }  // namespace pmorph::io_internal
 

@@ -200,7 +200,10 @@ Triangle_soup read_triangle_soup(const std::string& path) {
   const std::string ext = io_internal::extension(path);
   if (ext != ".off" && ext != ".obj" && ext != ".stl" && ext != ".ply")
     fail(path, "unknown mesh extension '" + ext + "' (expected .off, .obj, .stl or .ply)");
-  const std::string bytes = io_internal::read_file(path);
+  return io_internal::parse_triangle_soup(path, ext, io_internal::read_file(path));
+}
+
+Triangle_soup io_internal::parse_triangle_soup(const std::string& path, const std::string& ext, const std::string& bytes) {
   if (bytes.empty()) fail(path, "empty file");
   if (ext == ".off") return read_off(path, bytes);
   if (ext == ".obj") return read_obj(path, bytes);

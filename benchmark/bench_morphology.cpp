@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -39,16 +40,18 @@ void accuracy() {
   const double s = 0.03 * diagonal, h = 0.003 * diagonal;
   std::printf("## Accuracy: fandisk, %zu samples (spacing 0.2 %%), APSS, ball s = 3 %%, spacing 0.3 %% of the diagonal\n\n",
               input.size());
-  std::printf("| operation | points | RMS | p99 | max | coverage p99 / spacing | coverage max / spacing | P_SE | seconds | P_SE/s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| operation | points | RMS | p99 | max | coverage p99 / spacing | coverage max / spacing | P_SE | wall s | CPU s | P_SE per CPU-s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (Morphology_side side : {Morphology_side::dilation, Morphology_side::erosion}) {
     const double offset = side == Morphology_side::dilation ? s : -s;
     Morphology_sampling_parameters p;
     p.spacing = h;
     Oriented_point_cloud out;
     const auto t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
     const Morphology_report rep = sample_morphology(*surface, Ball_element(s), side, p, out);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
     std::vector<double> errors;
     double sum = 0;
     for (const Vector3& x : out.points) {
@@ -60,10 +63,10 @@ void accuracy() {
     const internal::Neighbor_search search(out.points);
     std::vector<double> coverage;
     for (const Vector3& r : ref) coverage.push_back((search.point(search.nearest(r)) - r).norm() / h);
-    std::printf("| %s | %zu | %.2e | %.2e | %.2e | %.2f | %.2f | %zu | %.1f | %.0f |\n", to_string(side).c_str(), out.size(),
-                std::sqrt(sum / double(errors.size())), percentile(errors, 0.99), percentile(errors, 1.0),
-                percentile(coverage, 0.99), percentile(coverage, 1.0), rep.number_of_projections, seconds,
-                rep.projections_per_second);
+    std::printf("| %s | %zu | %.2e | %.2e | %.2e | %.2f | %.2f | %zu | %.1f | %.1f | %.0f |\n", to_string(side).c_str(),
+                out.size(), std::sqrt(sum / double(errors.size())), percentile(errors, 0.99), percentile(errors, 1.0),
+                percentile(coverage, 0.99), percentile(coverage, 1.0), rep.number_of_projections, seconds, cpu,
+                double(rep.number_of_projections) / cpu);
     std::fflush(stdout);
   }
   std::printf("\n(errors relative to the bounding-box diagonal; goals: RMS <= 2e-4, p99 <= 1e-3, max <= 3e-3, "
@@ -89,22 +92,27 @@ void throughput_row(const std::string& model, const Point_set_surface& surface, 
   for (int threads : {1, 2}) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
     const auto t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
     internal::parallel_for_each_index<CGAL::Parallel_tag>(queries, [&](std::size_t i) { out[i] = projector.project(x[i]).point; });
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("| %s | %zu | %s | %d | %.0f |\n", model.c_str(), samples.size(), element_name.c_str(), threads,
-                double(queries) / seconds);
+    const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+    std::printf("| %s | %zu | %s | %d | %.0f | %.0f | %.0f |\n", model.c_str(), samples.size(), element_name.c_str(),
+                threads, double(queries) / seconds, double(queries) / cpu, double(queries) / cpu * threads);
     std::fflush(stdout);
   }
 }
 
 void throughput() {
   std::printf("## Throughput of the morphological projection P_SE (project(x): fit + shift + projection)\n\n");
-  std::printf("| model | points | element | threads | P_SE/s |\n|---|---|---|---|---|\n");
+  // The machine is shared: wall-clock rates depend on the load, CPU-time rates (per CPU-second, and that
+  // times the thread count: the rate with the threads' cores to ourselves) much less.
+  std::printf("| model | points | element | threads | P_SE/s (wall) | P_SE per CPU-second | x threads |\n"
+              "|---|---|---|---|---|---|---|\n");
   struct Model {
     const char* file;
     double spacing_fraction;
   };
-  for (const Model& m : {Model{"meshes/fandisk.off", 0.0032}, Model{"meshes/fandisk.off", 0.0009}}) {
+  for (const Model& m : {Model{"meshes/fandisk.off", 0.0032}, Model{"meshes/fandisk.off", 0.001}}) {
     const Triangle_mesh mesh = read_triangle_mesh(data(m.file));
     Mesh_sampling_options options;
     options.spacing_fraction = m.spacing_fraction;

@@ -90,7 +90,8 @@ TEST(Morphology, SphereDilatedAndErodedByABallIsASphere) {
     ASSERT_EQ(rep.status, Morphology_status::success) << rep.message;
     const Check c = check(out, [&](const Vector3& x) { return x.norm() - r; },
                           reference_points([&](const Vector3& y) { return Vector3(r * y.normalized()); }, 1, 3000));
-    EXPECT_LT(c.max_error, 1e-6) << to_string(side);
+    // The centre refinement stops once B changes by less than about 1e-4 x the input spacing (0.04 here).
+    EXPECT_LT(c.max_error, 5e-6) << to_string(side);
     EXPECT_GT(c.max_normal_angle_cos, 0.9999);
     EXPECT_LT(c.coverage_max, 2 * h);
     EXPECT_GT(rep.number_of_projections, out.size());

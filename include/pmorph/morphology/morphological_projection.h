@@ -34,7 +34,7 @@ struct Morphological_mode {
   Vector3 center = Vector3::Zero();
   Vector3 normal = Vector3::Zero();  ///< surface normal at the centre (outward of the input shape)
   double value = 0;
-  std::size_t best_sample = 0;  ///< the sample of lowest B_p(x) in the mode's last neighbourhood
+  std::size_t best_sample = 0;  ///< index (in the input) of the sample of lowest B_p(x) near the mode
 };
 
 struct Morphological_projection {
@@ -81,6 +81,7 @@ class Morphological_projector {
   Morphological_projector(const Point_set_surface& surface, const Element& element, Morphology_side side,
                           const Morphological_projection_parameters& parameters = {});
   /// Without a point set surface: the indicator comes from the sample normals only, no snapping.
+  /// `samples` must outlive the projector.
   Morphological_projector(const Oriented_point_cloud& samples, const Element& element, Morphology_side side,
                           const Morphological_projection_parameters& parameters = {});
 
@@ -118,6 +119,7 @@ class Morphological_projector {
   double coarse_minimum(const Vector3& x, Vector3* argmin) const;
   double unrepresented_minimum(const Vector3& x, const Fit& fit, double threshold, std::size_t& arg) const;
   bool behind_nearest_sample(const Vector3& x) const;
+  void to_original_indices(Morphological_projection& r) const;
   void refine_center(const Vector3& x, Morphological_mode& mode, bool on_surface) const;
 
   Element element_;
@@ -125,7 +127,9 @@ class Morphological_projector {
   double sign_;
   const Point_set_surface* surface_ = nullptr;
   Morphological_projection_parameters params_;
-  std::vector<Vector3> points_, normals_;  // normals_ flipped for an erosion (the complement's)
+  std::vector<Vector3> points_, normals_;  // in grid order; normals_ flipped for an erosion (the complement's)
+  std::vector<std::size_t> original_index_;
+  const Oriented_point_cloud* surface_samples_ = nullptr;
   internal::Neighbor_search fine_;
   std::vector<Vector3> coarse_points_;
   internal::Neighbor_search coarse_;

@@ -28,6 +28,7 @@ Morphological_projector<E>::Morphological_projector(const Point_set_surface& sur
       side_(side),
       sign_(side == Morphology_side::dilation ? 1.0 : -1.0),
       surface_(&surface) {
+  surface_samples_ = &surface.samples();
   init(surface.samples(), parameters);
 }
 
@@ -38,6 +39,7 @@ Morphological_projector<E>::Morphological_projector(const Oriented_point_cloud& 
     : element_(side == Morphology_side::dilation ? element : element.reflection()),
       side_(side),
       sign_(side == Morphology_side::dilation ? 1.0 : -1.0) {
+  surface_samples_ = &samples;
   init(samples, parameters);
 }
 
@@ -52,13 +54,31 @@ void Morphological_projector<E>::init(const Oriented_point_cloud& samples,
   if (parameters.bandwidth < 0 || parameters.coarse_radius < 0 || parameters.tolerance < 0)
     throw Parameter_error("morphological projection: bandwidth, coarse_radius and tolerance must be >= 0");
   params_ = parameters;
-  points_ = samples.points;
-  normals_.resize(samples.size());
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const double n = samples.normals[i].norm();
-    if (!(n > 0) || !samples.points[i].allFinite())
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (!(samples.normals[i].norm() > 0) || !samples.points[i].allFinite())
       throw Input_error("morphology: input point " + std::to_string(i) + " has a zero normal or a non-finite value");
-    normals_[i] = (sign_ / n) * samples.normals[i];
+  // The samples are stored in the order of a coarse grid (cells of about 16 samples) so that the mean
+  // shift's neighbourhoods are contiguous in memory; original_index_ maps back.
+  {
+    Vector3 lo = samples.points[0];
+    for (const Vector3& p : samples.points) lo = lo.cwiseMin(p);
+    const internal::Neighbor_search probe(samples.points);
+    const double cell = probe.cell_size();
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const Vector3 q = (samples.points[i] - lo) / cell;
+      keys[i] = {(std::uint64_t(q.z()) << 42) | (std::uint64_t(q.y()) << 21) | std::uint64_t(q.x()), std::uint32_t(i)};
+    }
+    std::sort(keys.begin(), keys.end());
+    original_index_.resize(samples.size());
+    points_.resize(samples.size());
+    normals_.resize(samples.size());
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      const std::size_t i = keys[k].second;
+      original_index_[k] = i;
+      points_[k] = samples.points[i];
+      normals_[k] = (sign_ / samples.normals[i].norm()) * samples.normals[i];
+    }
   }
   fine_ = internal::Neighbor_search(points_);
   // Mean nearest-neighbour spacing on a deterministic subset (every k-th sample) for speed.
@@ -101,7 +121,14 @@ void Morphological_projector<E>::init(const Oriented_point_cloud& samples,
 
 template <typename E>
 Vector3 Morphological_projector<E>::offset_seed(std::size_t i) const {
-  return points_[i] + element_.support_point_at(points_[i], normals_[i]);
+  const Vector3& p = surface_samples_->points[i];
+  const Vector3 n = (sign_ / surface_samples_->normals[i].norm()) * surface_samples_->normals[i];
+  return p + element_.support_point_at(p, n);
+}
+
+template <typename E>
+void Morphological_projector<E>::to_original_indices(Morphological_projection& r) const {
+  for (int j = 0; j < r.number_of_modes; ++j) r.modes[j].best_sample = original_index_[r.modes[j].best_sample];
 }
 
 // The closest coarse samples under the element distance B_p(x). Any p with B_p(x) <= v satisfies
@@ -347,6 +374,7 @@ Morphological_projection Morphological_projector<E>::project(const Vector3& x) c
   r.normal = sign_ * g.normalized();
   r.number_of_modes = f.n;
   r.modes = f.modes;
+  to_original_indices(r);
   r.status = Morphological_projection_status::converged;
   return r;
 }
@@ -455,6 +483,7 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
   r.center = m.center;
   r.number_of_modes = f.n;
   r.modes = f.modes;
+  to_original_indices(r);
   const Vector3 g = element_.gradient_at(m.center, x);
   r.normal = sign_ * g.normalized();
   // The result must lie on the requested crust: outside the shape for a dilation, inside for an erosion.

@@ -2,6 +2,7 @@
 // dilation / erosion of a point cloud by a structuring element (one call to sample_morphology).
 #include "cli.h"
 #include "io_options.h"
+#include "morphology_options.h"
 
 #include <pmorph/mean_spacing.h>
 #include <pmorph/morphology/morphology_sampling.h>
@@ -12,18 +13,6 @@
 namespace pmorph::cli {
 namespace {
 
-struct Morphology_options {
-  std::string input, output, element = "sphere", size, spacing, surface = "apss", pss_scale;
-  Input_options in;
-  Output_options out;
-};
-
-double bbox_diagonal(const Oriented_point_cloud& cloud) {
-  Vector3 lo = cloud.points.front(), hi = lo;
-  for (const Vector3& p : cloud.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
 Command make_command(Morphology_side side) {
   const std::string name = side == Morphology_side::dilation ? "dilate" : "erode";
   return {name,
@@ -31,21 +20,9 @@ Command make_command(Morphology_side side) {
                                             : "Erode a point cloud by a structuring element (sampled result)",
           [side, name](CLI::App& sub, Context&) {
             auto o = std::make_shared<Morphology_options>();
-            sub.add_option("input", o->input, "Input point cloud (normals needed; meshes are sampled)")->required();
-            sub.add_option("-o,--output", o->output, "Output point cloud (.ply .xyz .pwn), with normals")->required();
-            sub.add_option("--se", o->element, "Structuring element: sphere, cube, octahedron, lp:P (P >= 1), points:FILE")
-                ->capture_default_str();
-            sub.add_option("--size", o->size,
-                           "Element scale s (sphere radius, cube half side; points:FILE: bounding radius), "
-                           "absolute or % of the input's bounding-box diagonal")
-                ->required();
-            sub.add_option("--spacing", o->spacing,
-                           "Output spacing, absolute or %; default: half the input's mean spacing, at most s/2");
-            sub.add_option("--surface", o->surface, "Point set surface of the input: spss, apss, rimls, imls")
-                ->capture_default_str();
-            sub.add_option("--pss-scale", o->pss_scale, "PSS kernel support, absolute or %; default: automatic");
-            add_input_options(sub, o->in);
-            add_output_options(sub, o->out);
+            add_morphology_options(sub, *o,
+                                   "Output spacing, absolute or %; default: half the input's mean spacing, at most s/2");
+            add_element_options(sub, *o);
             return std::function<int(Context&)>([o, side, name](Context& ctx) {
               check_output_path(o->output);
               const Size_value size = parse_size(o->size, "--size");
@@ -64,17 +41,7 @@ Command make_command(Morphology_side side) {
               parameters.parallel = ctx.threads != 1;
               parameters.callback = ctx.progress(name);
 
-              Any_structuring_element element = Ball_element(s);
-              const std::string prefix = "points:";
-              if (o->element.rfind(prefix, 0) == 0) {
-                Input_options element_input = o->in;
-                element_input.require_normals = false;
-                const Oriented_point_cloud shape =
-                    load_points(ctx, o->element.substr(prefix.size()), element_input, "element");
-                element = Point_sampled_element(shape, s);
-              } else {
-                element = make_structuring_element(o->element, s, "--se");
-              }
+              const Any_structuring_element element = load_structuring_element(ctx, o->element, s, o->in, "--se");
 
               const auto start = std::chrono::steady_clock::now();
               const auto surface = make_point_set_surface(kind, cloud, pss);

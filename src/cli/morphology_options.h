@@ -1,0 +1,36 @@
+// Options shared by the morphology commands (dilate, erode, close, open, chain): the structuring element
+// (--se, --size), the spacing and the point set surface of the input, parsed the same way everywhere.
+#ifndef PMORPH_CLI_MORPHOLOGY_OPTIONS_H
+#define PMORPH_CLI_MORPHOLOGY_OPTIONS_H
+
+#include "cli.h"
+#include "io_options.h"
+
+#include <pmorph/pss/point_set_surface.h>
+#include <pmorph/structuring_element/structuring_element.h>
+
+#include <string>
+
+namespace pmorph::cli {
+
+struct Morphology_options {
+  std::string input, output, element = "sphere", size, spacing, surface = "apss", pss_scale;
+  Input_options in;
+  Output_options out;
+};
+
+/// input, -o/--output, --spacing (help text `spacing_help`), --surface, --pss-scale and the I/O options.
+void add_morphology_options(CLI::App& sub, Morphology_options& options, const std::string& spacing_help);
+/// --se and --size (required).
+void add_element_options(CLI::App& sub, Morphology_options& options);
+
+double bbox_diagonal(const Oriented_point_cloud& cloud);
+
+/// The element named `spec` ("sphere", "cube", "octahedron", "lp:P" or "points:FILE", the file read with the
+/// command's input options, normals optional) at scale `s`; errors name `option`.
+Any_structuring_element load_structuring_element(Context& ctx, const std::string& spec, double s,
+                                                 const Input_options& input, const std::string& option);
+
+}  // namespace pmorph::cli
+
+#endif  // PMORPH_CLI_MORPHOLOGY_OPTIONS_H

@@ -169,7 +169,8 @@ bool finned_slab(int i, int j, int k) { return j < 3 || (i == 4 && k >= 1 && k <
 constexpr double fin_input_spacing = 0.0125;
 
 // Known gap, disabled until fixed: the erosion of this slab leaves a remnant of the fin (the opening's
-// highest point is 0.55-0.63 instead of <= 0.32, slab error max 0.016 vs 0.5 h = 0.015, rms 0.0036).
+// highest point 0.55 instead of <= 0.32; with the grid-ordered projector of 3951a9f the slab error is max 0.20,
+// rms 0.0047; before it, max 0.016, rms 0.0036).
 TEST(Opening, DISABLED_RemovesFinsThinnerThanTwiceTheElement) {
   const Triangle_soup soup = voxel_shape_soup(8, 6, 8, finned_slab, voxel);
   const double h = 0.03, s = 0.1;
@@ -375,7 +376,8 @@ void compare_with_voxels(Morphology_operation operation, bool (*shape)(int, int,
 }
 
 TEST(Closing, MatchesAVoxelReference) { compare_with_voxels(Morphology_operation::closing, slotted_box, 14, 4, 4, 0.02); }
-// Known gap, disabled with the fin test above (same remnant): rms 0.018-0.024, p99 0.022, max 0.24-0.32.
+// Known gap, disabled with the fin test above (same remnant): rms 0.023, p99 0.16, max 0.24 (before 3951a9f:
+// rms 0.018-0.024, p99 0.022).
 TEST(Opening, DISABLED_MatchesAVoxelReference) { compare_with_voxels(Morphology_operation::opening, finned_slab, 8, 6, 8, fin_input_spacing); }
 
 // --- Sequences: deterministic for a seed, cancellable, clear errors.

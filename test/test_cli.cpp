@@ -1,5 +1,6 @@
 // The pmorph command as a user runs it: help, version, exit statuses, global options on either side of the
 // command name, the JSON report, and the info and sample commands on real files.
+#include "cli_test.h"
 #include "test_data.h"
 
 #include <pmorph/io/read_point_cloud.h>
@@ -8,7 +9,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -20,41 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Cli_run {
-  int status = -1;
-  std::string out, err;
-};
+using pmorph_test::Cli_run;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class Cli : public ::testing::Test {
+class Cli : public pmorph_test::Cli_test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pmorph_test_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-
-  /// Runs `pmorph <args>` (arguments are passed through the shell, quoted by the caller where needed).
-  Cli_run run(const std::string& args) const {
-    const std::string command = std::string("'") + PMORPH_CLI_PATH + "' " + args + " >'" + file("stdout") +
-                                "' 2>'" + file("stderr") + "'";
-    Cli_run r;
-    int raw = std::system(command.c_str());
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(file("stdout"));
-    r.err = slurp(file("stderr"));
-    return r;
-  }
-
   /// A small cloud on a sphere of radius 2 (with or without normals).
   std::string sphere(const std::string& name, bool normals) const {
     std::mt19937_64 rng(5);
@@ -69,8 +38,6 @@ class Cli : public ::testing::Test {
     pmorph::write_point_cloud(file(name), c);
     return file(name);
   }
-
-  fs::path dir_;
 };
 
 TEST_F(Cli, HelpAndVersion) {

@@ -1,12 +1,12 @@
 // `pmorph project`: smoothing a noisy sphere through the command line, its JSON report and its errors.
+#include "cli_test.h"
+
 #include <pmorph/io/read_point_cloud.h>
 #include <pmorph/io/write_point_cloud.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -19,11 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Cli_project : public ::testing::Test {
+class Cli_project : public pmorph_test::Cli_test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pmorph_test_cli_project_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    Cli_test::SetUp();
     // Unit sphere, 6000 samples, noise 0.005, exact normals.
     std::mt19937 rng(3);
     std::normal_distribution<double> g;
@@ -35,26 +34,11 @@ class Cli_project : public ::testing::Test {
     noise_rms_ = rms(cloud);
     pmorph::write_point_cloud(file("in.ply"), cloud);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
   static double rms(const pmorph::Oriented_point_cloud& c) {
     double se = 0;
     for (const auto& p : c.points) se += std::pow(p.norm() - 1, 2);
     return std::sqrt(se / double(c.size()));
   }
-  int run(const std::string& args, std::string* out = nullptr) const {
-    const std::string command =
-        std::string("'") + PMORPH_CLI_PATH + "' " + args + " >'" + file("stdout") + "' 2>'" + file("stderr") + "'";
-    const int raw = std::system(command.c_str());
-    if (out) {
-      std::ifstream in(file("stdout"));
-      std::stringstream s;
-      s << in.rdbuf();
-      *out = s.str();
-    }
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  }
-  fs::path dir_;
   double noise_rms_ = 0;
 };
 
@@ -63,7 +47,7 @@ class Cli_project : public ::testing::Test {
 TEST_F(Cli_project, EveryModelSmoothsTheSphere) {
   for (const char* surface : {"spss", "apss", "rimls", "imls"}) {
     std::string out;
-    ASSERT_EQ(run("--json project '" + file("in.ply") + "' -o '" + file("out.xyz") + "' --surface " + surface, &out), 0)
+    ASSERT_EQ(run_status("--json project '" + file("in.ply") + "' -o '" + file("out.xyz") + "' --surface " + surface, &out), 0)
         << surface;
     const auto report = nlohmann::json::parse(out);
     EXPECT_EQ(report["parameters"]["surface"], surface);
@@ -74,15 +58,15 @@ TEST_F(Cli_project, EveryModelSmoothsTheSphere) {
   }
   // A scale given as a percentage of the diagonal (2 sqrt 3 here), and per-point radii.
   std::string out;
-  ASSERT_EQ(run("--json project '" + file("in.ply") + "' -o '" + file("out.ply") + "' --scale 3%", &out), 0);
+  ASSERT_EQ(run_status("--json project '" + file("in.ply") + "' -o '" + file("out.ply") + "' --scale 3%", &out), 0);
   EXPECT_NEAR(nlohmann::json::parse(out)["parameters"]["support"].get<double>(), 0.03 * 2 * std::sqrt(3.0), 1e-3);
-  ASSERT_EQ(run("project '" + file("in.ply") + "' -o '" + file("out.ply") + "' --radius-factor 1.5"), 0);
+  ASSERT_EQ(run_status("project '" + file("in.ply") + "' -o '" + file("out.ply") + "' --radius-factor 1.5"), 0);
   EXPECT_LT(rms(pmorph::read_point_cloud(file("out.ply"))), 0.5 * noise_rms_);
 }
 
 TEST_F(Cli_project, Errors) {
-  EXPECT_EQ(run("project '" + file("in.ply") + "' -o '" + file("o.ply") + "' --surface mls"), 2);
-  EXPECT_EQ(run("project '" + file("in.ply") + "' -o '" + file("o.ply") + "' --scale 1% --radius-factor 2"), 2);
-  EXPECT_EQ(run("project '" + file("missing.ply") + "' -o '" + file("o.ply") + "'"), 1);
-  EXPECT_EQ(run("project '" + file("in.ply") + "' -o '" + file("o.ply") + "' --scale -1"), 2);
+  EXPECT_EQ(run_status("project '" + file("in.ply") + "' -o '" + file("o.ply") + "' --surface mls"), 2);
+  EXPECT_EQ(run_status("project '" + file("in.ply") + "' -o '" + file("o.ply") + "' --scale 1% --radius-factor 2"), 2);
+  EXPECT_EQ(run_status("project '" + file("missing.ply") + "' -o '" + file("o.ply") + "'"), 1);
+  EXPECT_EQ(run_status("project '" + file("in.ply") + "' -o '" + file("o.ply") + "' --scale -1"), 2);
 }

@@ -1,5 +1,7 @@
 #include "cli.h"
 
+#include <pmorph/render/camera.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -61,6 +63,12 @@ Progress_callback Context::progress(const std::string& label) {
     }
     return !g_interrupted.load();
   };
+}
+
+double bbox_diagonal(const Oriented_point_cloud& cloud) {
+  Vector3 lo, hi;
+  bounding_box({&cloud}, lo, hi);
+  return (hi - lo).norm();
 }
 
 std::string Size_value::str() const {

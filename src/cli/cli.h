@@ -4,6 +4,7 @@
 
 #include <pmorph/error.h>
 #include <pmorph/internal/parallel.h>
+#include <pmorph/point_cloud.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -51,6 +52,10 @@ struct Size_value {
 };
 /// Parses "0.02" or "2%". Throws Usage_error naming `option` on anything else, zero or negative.
 Size_value parse_size(const std::string& text, const std::string& option);
+
+/// Diagonal of the axis-aligned bounding box: the reference of every size given as a percentage.
+/// Throws Input_error on an empty cloud.
+double bbox_diagonal(const Oriented_point_cloud& cloud);
 
 /// One subcommand: `setup` declares its options on `sub` and returns the action run after parsing.
 /// The action returns the exit status (0 success).

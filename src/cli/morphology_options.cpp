@@ -22,12 +22,6 @@ void add_element_options(CLI::App& sub, Morphology_options& o) {
       ->required();
 }
 
-double bbox_diagonal(const Oriented_point_cloud& cloud) {
-  Vector3 lo = cloud.points.front(), hi = lo;
-  for (const Vector3& p : cloud.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
 Any_structuring_element load_structuring_element(Context& ctx, const std::string& spec, double s,
                                                  const Input_options& input, const std::string& option) {
   const std::string prefix = "points:";

@@ -24,8 +24,6 @@ void add_morphology_options(CLI::App& sub, Morphology_options& options, const st
 /// --se and --size (required).
 void add_element_options(CLI::App& sub, Morphology_options& options);
 
-double bbox_diagonal(const Oriented_point_cloud& cloud);
-
 /// The element named `spec` ("sphere", "cube", "octahedron", "lp:P" or "points:FILE", the file read with the
 /// command's input options, normals optional) at scale `s`; errors name `option`.
 Any_structuring_element load_structuring_element(Context& ctx, const std::string& spec, double s,

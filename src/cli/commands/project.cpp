@@ -64,15 +64,10 @@ const bool registered = register_command(
          in.estimate_normals = true;
          const Oriented_point_cloud cloud = load_points(ctx, o->input, in);
          if (cloud.empty()) throw Input_error(o->input + ": no points");
-         Vector3 lo = cloud.points[0], hi = cloud.points[0];
-         for (const Vector3& p : cloud.points) {
-           lo = lo.cwiseMin(p);
-           hi = hi.cwiseMax(p);
-         }
 
          Pss_parameters prm;
          prm.per_point_radii = o->radius_factor > 0;
-         prm.scale = prm.per_point_radii ? o->radius_factor : scale.resolve((hi - lo).norm());
+         prm.scale = prm.per_point_radii ? o->radius_factor : scale.resolve(bbox_diagonal(cloud));
          prm.radius_neighbors = o->radius_neighbors;
          prm.max_iterations = o->max_iterations;
          prm.apss_beta = o->beta;

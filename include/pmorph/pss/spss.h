@@ -2,8 +2,7 @@
 #ifndef PMORPH_PSS_SPSS_H
 #define PMORPH_PSS_SPSS_H
 
-#include <pmorph/internal/pss_samples.h>
-#include <pmorph/pss/point_set_surface.h>
+#include <pmorph/internal/fitted_surface.h>
 
 namespace pmorph {
 
@@ -15,27 +14,18 @@ namespace pmorph {
 /// gradient(x) its unit normal.
 ///
 /// Projections iterate x <- x - value-step x direction, refitting at the moved point (see project()).
-class Spss_surface final : public Point_set_surface {
+class Spss_surface final : public internal::Fitted_surface<Spss_surface, Surface_kind::spss> {
  public:
   /// Throws Input_error on an empty cloud, missing/zero normals or non-finite points, Parameter_error on bad
   /// parameters. `parameters.scale == 0` picks the default support (see mean_spacing.h).
   Spss_surface(Oriented_point_cloud cloud, const Pss_parameters& parameters);
 
-  double value(const Vector3& x) const override;
-  Vector3 gradient(const Vector3& x) const override;
-  Surface_projection project(const Vector3& x) const override;
-  bool is_inside(const Vector3& x) const override { return value(x) < 0; }
-  bool is_defined_at(const Vector3& x) const override { return samples_.is_defined_at(x); }
-  const Oriented_point_cloud& samples() const override { return samples_.cloud(); }
-  Surface_kind kind() const override { return Surface_kind::spss; }
-  double support() const override { return samples_.support(); }
-  /// The parameters actually used (defaults resolved).
-  const Pss_parameters& parameters() const override { return samples_.parameters(); }
-
  private:
+  friend class internal::Fitted_surface<Spss_surface, Surface_kind::spss>;
   internal::Pss_step fit(const Vector3& x) const;
-  internal::Pss_samples samples_;
 };
+
+extern template class internal::Fitted_surface<Spss_surface, Surface_kind::spss>;
 
 }  // namespace pmorph
 

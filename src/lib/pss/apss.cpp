@@ -6,20 +6,10 @@
 
 namespace pmorph {
 
+template class internal::Fitted_surface<Apss_surface, Surface_kind::apss>;
+
 Apss_surface::Apss_surface(Oriented_point_cloud cloud, const Pss_parameters& parameters)
-    : samples_(std::move(cloud), parameters) {}
-
-double Apss_surface::value(const Vector3& x) const {
-  return internal::evaluate(samples_, x, [this](const Vector3& y) { return fit(y); }).value;
-}
-
-Vector3 Apss_surface::gradient(const Vector3& x) const {
-  return internal::evaluate(samples_, x, [this](const Vector3& y) { return fit(y); }).gradient;
-}
-
-Surface_projection Apss_surface::project(const Vector3& x) const {
-  return internal::iterate_projection(samples_, x, [this](const Vector3& y) { return fit(y); });
-}
+    : Fitted_surface(std::move(cloud), parameters) {}
 
 internal::Pss_step Apss_surface::fit(const Vector3& x) const {
   // Weighted moments in the frame centred on x (q = p - x), one pass over the neighbours.

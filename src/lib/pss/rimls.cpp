@@ -7,20 +7,10 @@
 
 namespace pmorph {
 
+template class internal::Fitted_surface<Rimls_surface, Surface_kind::rimls>;
+
 Rimls_surface::Rimls_surface(Oriented_point_cloud cloud, const Pss_parameters& parameters)
-    : samples_(std::move(cloud), parameters) {}
-
-double Rimls_surface::value(const Vector3& x) const {
-  return internal::evaluate(samples_, x, [this](const Vector3& y) { return fit(y); }).value;
-}
-
-Vector3 Rimls_surface::gradient(const Vector3& x) const {
-  return internal::evaluate(samples_, x, [this](const Vector3& y) { return fit(y); }).gradient;
-}
-
-Surface_projection Rimls_surface::project(const Vector3& x) const {
-  return internal::iterate_projection(samples_, x, [this](const Vector3& y) { return fit(y); });
-}
+    : Fitted_surface(std::move(cloud), parameters) {}
 
 namespace {
 struct Rimls_neighbor {

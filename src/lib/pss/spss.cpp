@@ -6,20 +6,10 @@
 
 namespace pmorph {
 
+template class internal::Fitted_surface<Spss_surface, Surface_kind::spss>;
+
 Spss_surface::Spss_surface(Oriented_point_cloud cloud, const Pss_parameters& parameters)
-    : samples_(std::move(cloud), parameters) {}
-
-double Spss_surface::value(const Vector3& x) const {
-  return internal::evaluate(samples_, x, [this](const Vector3& y) { return fit(y); }).value;
-}
-
-Vector3 Spss_surface::gradient(const Vector3& x) const {
-  return internal::evaluate(samples_, x, [this](const Vector3& y) { return fit(y); }).gradient;
-}
-
-Surface_projection Spss_surface::project(const Vector3& x) const {
-  return internal::iterate_projection(samples_, x, [this](const Vector3& y) { return fit(y); });
-}
+    : Fitted_surface(std::move(cloud), parameters) {}
 
 internal::Pss_step Spss_surface::fit(const Vector3& x) const {
   const bool per_point = samples_.has_per_point_radii();

@@ -168,10 +168,7 @@ bool finned_slab(int i, int j, int k) { return j < 3 || (i == 4 && k >= 1 && k <
 // Fine enough for the PSS to resolve the fin's two sides (1 voxel apart) with its automatic support.
 constexpr double fin_input_spacing = 0.0125;
 
-// Known gap, disabled until fixed: the erosion of this slab leaves a remnant of the fin (the opening's
-// highest point 0.55 instead of <= 0.32; with the grid-ordered projector of 3951a9f the slab error is max 0.20,
-// rms 0.0047; before it, max 0.016, rms 0.0036).
-TEST(Opening, DISABLED_RemovesFinsThinnerThanTwiceTheElement) {
+TEST(Opening, RemovesFinsThinnerThanTwiceTheElement) {
   const Triangle_soup soup = voxel_shape_soup(8, 6, 8, finned_slab, voxel);
   const double h = 0.03, s = 0.1;
   const Oriented_point_cloud input = sample_soup(soup, fin_input_spacing);
@@ -332,7 +329,10 @@ Voxel_reference voxel_closing_or_opening(int nx, int ny, int nz, bool (*filled)(
         const bool inside = vi >= 0 && vj >= 0 && vk >= 0 && vi < nx && vj < ny && vk < nz && filled(vi, vj, vk);
         shape[i + std::size_t(r.n[0]) * (j + std::size_t(r.n[1]) * k)] = inside;
       }
-  const double s2 = (s / cell) * (s / cell);
+  // A cell centre whose centre-to-centre distance D to the nearest cell of a union of cells has D - 1/2 <= s
+  // (in cells) is within s of that union: exact along the axes, within 0.37 cell elsewhere. (Comparing D
+  // itself with s put the result's faces one cell off: the erosion step one cell too far out.)
+  const double reach = (s / cell + 0.5) * (s / cell + 0.5);
   // Closing: dilate the shape (cells within s of it), then erode (cells at least s from the outside).
   // Opening: the same on the complement.
   std::vector<char> first(count), result(count);
@@ -340,9 +340,9 @@ Voxel_reference voxel_closing_or_opening(int nx, int ny, int nz, bool (*filled)(
   std::vector<char> complement(count);
   for (std::size_t i = 0; i < count; ++i) complement[i] = !seed[i];
   const std::vector<double> d1 = distance_transform(closing ? seed : complement, r.n);
-  for (std::size_t i = 0; i < count; ++i) first[i] = d1[i] > s2;  // outside of the dilation (of the erosion's complement)
+  for (std::size_t i = 0; i < count; ++i) first[i] = d1[i] > reach;  // outside of the dilation (of the erosion's complement)
   const std::vector<double> d2 = distance_transform(first, r.n);
-  for (std::size_t i = 0; i < count; ++i) result[i] = closing ? d2[i] >= s2 : d2[i] < s2;
+  for (std::size_t i = 0; i < count; ++i) result[i] = closing ? d2[i] > reach : d2[i] <= reach;
   // Signed distance at cell centres, from the two transforms of the result (half a cell at the interface).
   std::vector<char> outside(count);
   for (std::size_t i = 0; i < count; ++i) outside[i] = !result[i];
@@ -376,9 +376,7 @@ void compare_with_voxels(Morphology_operation operation, bool (*shape)(int, int,
 }
 
 TEST(Closing, MatchesAVoxelReference) { compare_with_voxels(Morphology_operation::closing, slotted_box, 14, 4, 4, 0.02); }
-// Known gap, disabled with the fin test above (same remnant): rms 0.023, p99 0.16, max 0.24 (before 3951a9f:
-// rms 0.018-0.024, p99 0.022).
-TEST(Opening, DISABLED_MatchesAVoxelReference) { compare_with_voxels(Morphology_operation::opening, finned_slab, 8, 6, 8, fin_input_spacing); }
+TEST(Opening, MatchesAVoxelReference) { compare_with_voxels(Morphology_operation::opening, finned_slab, 8, 6, 8, fin_input_spacing); }
 
 // --- Sequences: deterministic for a seed, cancellable, clear errors.
 TEST(Sequence, IsDeterministicAndCancellable) {
@@ -415,3 +413,4 @@ TEST(Sequence, IsDeterministicAndCancellable) {
 }
 
 }  // namespace
+

@@ -190,11 +190,17 @@ double Morphological_projector<E>::unrepresented_minimum(const Vector3& x, const
   return best;
 }
 
-// The nearest sample's tangent plane: the inside test where the surface is not defined (dense samplings).
+// The inside test where the surface is not defined (dense samplings): the side of the nearest sample's
+// tangent plane, with the mean normal of the samples within sigma of it (a pseudo-normal). At a sharp edge
+// the nearest sample's own normal is the normal of one face only, and a point facing the other face lies
+// in its tangent plane (the sign is then a coin toss: an erosion kept points outside the end of a thin fin,
+// at the element's distance from its edge); the mean normal of both faces decides it.
 template <typename E>
 bool Morphological_projector<E>::behind_nearest_sample(const Vector3& x) const {
   const std::size_t i = fine_.nearest(x);
-  return (x - points_[i]).dot(normals_[i]) < 0;
+  Vector3 normal = Vector3::Zero();
+  fine_.for_each_in_ball(points_[i], sigma_, [&](std::size_t j, double) { normal += normals_[j]; });
+  return (x - points_[i]).dot(normal) < 0;
 }
 
 // Eq. 10, normalised (PAPER-NOTES): c <- sum w_i p_i / sum w_i with
@@ -317,10 +323,19 @@ double Morphological_projector<E>::coarse_minimum(const Vector3& x, Vector3* arg
 // x - ((x - c) . n / h(n)) b*(n) (h the extent, b* the support point: for a ball the foot of x on the
 // plane), and back onto the surface; a step that does not lower B_c(x) is halved. Clean samples are on the
 // surface, so the lowest sample also guards sharp input edges, which every PSS rounds.
+// For a ball the minimiser is the foot of x, near the mode's lowest sample: clean samples lie on the
+// surface within about one spacing of it, so the minimum of B_c(x) is at most the ball's sag over a spacing
+// (spacing² / s, allowing for curvature) below that sample's value. A PSS point lower than that lies off the
+// samples (the PSS of a sheet thinner than its support bulges past the sheet's rim: the dilation step of an
+// opening grew 0.016 = half the spacing there) and is not taken. Other elements reach their minimiser
+// from centres that can lie far from the mode's samples (a face sliding over a patch): no floor.
 template <typename E>
 void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_mode& m, bool on_surface) const {
   double value = element_.value_at(m.center, x);
   Vector3 c = m.center, n = m.normal;
+  const double floor = E::is_euclidean_ball
+                           ? element_.value_at(points_[m.best_sample], x) - spacing_ * spacing_ / element_.scale()
+                           : -std::numeric_limits<double>::infinity();
   if (!on_surface) {
     const Vector3 sample = points_[m.best_sample];
     value = element_.value_at(sample, x);
@@ -329,7 +344,7 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
       const Surface_projection sp = surface_->project(start);
       if (sp.status != Projection_status::converged) continue;
       const double v = element_.value_at(sp.point, x);
-      if (v < value) value = v, c = sp.point, n = sign_ * sp.normal;
+      if (v < value && v >= floor) value = v, c = sp.point, n = sign_ * sp.normal;
     }
   }
   // B changes at second order with the tangential position for a ball, at first order otherwise.
@@ -344,7 +359,7 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
     const Surface_projection sp = surface_->project(trial);
     if (sp.status != Projection_status::converged) break;
     const double v = element_.value_at(sp.point, x);
-    if (v < value) {
+    if (v < value && v >= floor) {
       value = v, c = sp.point, n = sign_ * sp.normal;
       lambda = std::min(1.0, 2 * lambda);
     } else {

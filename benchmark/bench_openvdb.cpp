@@ -1,0 +1,284 @@
+// pmorph against OpenVDB 10 level sets on fandisk, in one process, the two methods run alternately:
+//   dilate [repeats]      ball dilation at s = 3 % of the diagonal, spacing = voxel = 0.3 % (issue 3, "End to end"),
+//                         1 and 2 threads: pmorph::dilate on the mesh sampled at 0.2 % against
+//                         meshToSignedDistanceField + volumeToMesh at iso = s;
+//   close-open [repeats]  closing and opening at the same s and resolution: pmorph::close / pmorph::open against
+//                         SDF -> levelSetRebuild at iso +-s (the SDF of the dilation / erosion) -> volumeToMesh at -+s;
+//   table2                ball dilation at d-covers 0.002 ... 0.02 (spacing = voxel = d x diagonal) from the paper's
+//                         13k-point input, 2 threads (Table 2, row (c));
+// optional last argument --write DIR: the outputs as PLY (pmorph) and OFF (OpenVDB) for `pmorph render`.
+// Accuracy: dilation |signed distance to the mesh - s|; closing / opening |distance to the exact boundary of the
+// dilation / erosion - s| (Offset_boundary_reference); over pmorph's points and OpenVDB's mesh vertices alike,
+// relative to the diagonal.
+#include "comparison_common.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetRebuild.h>
+#include <openvdb/tools/MeshToVolume.h>
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include <CGAL/IO/polygon_soup_io.h>
+
+#include <tbb/global_control.h>
+
+#include <array>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+
+using namespace pmorph_bench;
+
+namespace {
+
+using Tag = CGAL::Parallel_tag;
+
+struct Vdb_mesh {
+  std::vector<openvdb::Vec3s> points;
+  std::vector<openvdb::Vec3I> triangles;
+  std::vector<openvdb::Vec4I> quads;
+};
+
+Vdb_mesh to_vdb(const pmorph::Triangle_mesh& mesh) {
+  Vdb_mesh m;
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    m.points.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+  }
+  for (auto f : mesh.faces()) {
+    std::array<unsigned, 3> t{};
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) t[std::size_t(k++)] = unsigned(v.idx());
+    m.triangles.emplace_back(t[0], t[1], t[2]);
+  }
+  return m;
+}
+
+std::vector<Vector3> vertices(const Vdb_mesh& m) {
+  std::vector<Vector3> v;
+  v.reserve(m.points.size());
+  for (const auto& p : m.points) v.emplace_back(p.x(), p.y(), p.z());
+  return v;
+}
+
+void write_vdb_mesh(const std::string& path, const Vdb_mesh& m) {
+  std::vector<Kernel::Point_3> points;
+  for (const auto& p : m.points) points.emplace_back(p.x(), p.y(), p.z());
+  std::vector<std::vector<std::size_t>> polygons;
+  for (const auto& t : m.triangles) polygons.push_back({t[0], t[1], t[2]});
+  for (const auto& q : m.quads) polygons.push_back({q[0], q[1], q[2], q[3]});
+  CGAL::IO::write_polygon_soup(path, points, polygons);
+}
+
+// The narrow band must reach the iso-value s plus the stencil of the mesher.
+float band(double s, double voxel) { return float(std::ceil(s / voxel) + 3); }
+
+enum class Operation { dilation, closing, opening };
+
+const char* name(Operation op) {
+  return op == Operation::dilation ? "dilation" : op == Operation::closing ? "closing" : "opening";
+}
+
+// OpenVDB's level-set pipeline for the operation, from the exact mesh.
+Vdb_mesh openvdb_morphology(const Vdb_mesh& input, Operation op, double s, double voxel) {
+  const auto xform = openvdb::math::Transform::createLinearTransform(voxel);
+  const float wide = band(s, voxel), narrow = 3;
+  Vdb_mesh out;
+  switch (op) {
+    case Operation::dilation: {
+      const auto sdf = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(*xform, input.points, input.triangles,
+                                                                                     input.quads, wide, narrow);
+      openvdb::tools::volumeToMesh(*sdf, out.points, out.triangles, out.quads, s);
+      break;
+    }
+    case Operation::closing: {  // erosion of the dilation: the SDF of the dilation, its iso-surface at -s
+      const auto sdf = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(*xform, input.points, input.triangles,
+                                                                                     input.quads, wide, narrow);
+      const auto dilated = openvdb::tools::levelSetRebuild(*sdf, float(s), narrow, wide);
+      openvdb::tools::volumeToMesh(*dilated, out.points, out.triangles, out.quads, -s);
+      break;
+    }
+    case Operation::opening: {  // dilation of the erosion
+      const auto sdf = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(*xform, input.points, input.triangles,
+                                                                                     input.quads, narrow, wide);
+      const auto eroded = openvdb::tools::levelSetRebuild(*sdf, float(-s), wide, narrow);
+      openvdb::tools::volumeToMesh(*eroded, out.points, out.triangles, out.quads, s);
+      break;
+    }
+  }
+  return out;
+}
+
+Oriented_points pmorph_morphology(const Point_set& input, Operation op, double s, double spacing) {
+  Oriented_points out;
+  const auto np = pmorph::parameters::spacing(spacing);
+  const pmorph::Ball_element ball(s);
+  if (op == Operation::dilation) {
+    pmorph::dilate<Tag>(input, ball, std::back_inserter(out), np);
+  } else if (op == Operation::closing) {
+    pmorph::close<Tag>(input, ball, std::back_inserter(out), np);
+  } else {
+    pmorph::open<Tag>(input, ball, std::back_inserter(out), np);
+  }
+  return out;
+}
+
+struct Row {
+  std::string method;
+  int threads = 0;
+  std::vector<Timing> runs;
+  std::size_t size = 0;
+  Error_stats error;
+  std::pair<double, double> cover{0, 0};
+  double best() const {
+    double b = 1e300;
+    for (const Timing& t : runs) b = std::min(b, t.wall);
+    return b;
+  }
+  double best_cpu() const {
+    double b = 1e300;
+    for (const Timing& t : runs) b = std::min(b, t.cpu);
+    return b;
+  }
+};
+
+std::string all_walls(const Row& r) {
+  std::string s;
+  for (const Timing& t : r.runs) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%s%.2f", s.empty() ? "" : " / ", t.wall);
+    s += b;
+  }
+  return s;
+}
+
+void print_load() {
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) == 3) std::printf("(load average at this point: %.2f %.2f %.2f)\n", load[0], load[1], load[2]);
+  std::fflush(stdout);
+}
+
+// pmorph and OpenVDB for one operation, 1 and 2 threads, `repeats` alternate runs each; accuracy of the last.
+void compare(const Fandisk& fandisk, const Point_set& input, const Vdb_mesh& mesh, Operation op, double s,
+             double spacing, int repeats, const std::function<Error_stats(const std::vector<Vector3>&)>& error,
+             const std::vector<Vector3>* exact, const std::string& write_dir) {
+  std::printf("\n### %s, ball s = %.4g (%.3g of the diagonal), spacing = voxel = %.4g (%.3g)\n\n", name(op), s,
+              s / fandisk.diagonal(), spacing, spacing / fandisk.diagonal());
+  std::printf("| method | threads | wall s (best) | wall s (runs) | CPU s (best) | output | RMS | p99 | max |%s\n",
+              exact ? " coverage p99 / max (spacings) |" : "");
+  std::printf("|---|---|---|---|---|---|---|---|---|%s\n", exact ? "---|" : "");
+  std::fflush(stdout);
+  std::vector<Row> rows;
+  for (int threads : {1, 2}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    Row p{"pmorph", threads, {}, 0, {}, {}}, v{"OpenVDB", threads, {}, 0, {}, {}};
+    Oriented_points pout;
+    Vdb_mesh vout;
+    for (int r = 0; r < repeats; ++r) {
+      p.runs.push_back(timed([&] { pout = pmorph_morphology(input, op, s, spacing); }));
+      v.runs.push_back(timed([&] { vout = openvdb_morphology(mesh, op, s, spacing); }));
+    }
+    const std::vector<Vector3> ppos = positions(pout), vpos = vertices(vout);
+    p.size = ppos.size();
+    v.size = vpos.size();
+    p.error = error(ppos);
+    v.error = error(vpos);
+    if (exact) {
+      p.cover = coverage(*exact, ppos, spacing);
+      v.cover = coverage(*exact, vpos, spacing);
+    }
+    for (const Row* row : {&p, &v}) {
+      std::printf("| %s | %d | %.2f | %s | %.2f | %zu | %s |", row->method.c_str(), row->threads, row->best(),
+                  all_walls(*row).c_str(), row->best_cpu(), row->size, format_stats(row->error).c_str());
+      if (exact) std::printf(" %.2f / %.2f |", row->cover.first, row->cover.second);
+      std::printf("\n");
+    }
+    std::fflush(stdout);
+    rows.push_back(p);
+    rows.push_back(v);
+    if (!write_dir.empty() && threads == 2) {
+      pmorph::write_point_cloud(write_dir + "/pmorph_" + name(op) + ".ply", to_cloud(pout));
+      write_vdb_mesh(write_dir + "/openvdb_" + name(op) + ".off", vout);
+    }
+  }
+  std::printf("\nOpenVDB wall / pmorph wall (best runs): 1 thread %.2f, 2 threads %.2f; pmorph 1 -> 2 threads %.2fx, "
+              "OpenVDB %.2fx\n",
+              rows[1].best() / rows[0].best(), rows[3].best() / rows[2].best(), rows[0].best() / rows[2].best(),
+              rows[1].best() / rows[3].best());
+  print_load();
+}
+
+void table2(const Fandisk& fandisk, const Vdb_mesh& mesh, const std::string& write_dir) {
+  const double diagonal = fandisk.diagonal(), s = 0.03 * diagonal;
+  const pmorph::Oriented_point_cloud samples = fandisk.sample(0.0096);  // ~13k points, the paper's input size
+  const Point_set input = to_point_set(samples);
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+  std::printf("\n### Table 2 (c): ball dilation s = 3 %%, input %zu samples (pmorph), the exact mesh (OpenVDB), 2 threads\n\n",
+              samples.size());
+  std::printf("| d-cover | method | output | wall s | CPU s | RMS | p99 | max | OpenVDB / pmorph wall |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+  for (double d : {0.002, 0.004, 0.01, 0.02}) {
+    const double h = d * diagonal;
+    Oriented_points pout;
+    Vdb_mesh vout;
+    const Timing tp = timed([&] { pout = pmorph_morphology(input, Operation::dilation, s, h); });
+    const Timing tv = timed([&] { vout = openvdb_morphology(mesh, Operation::dilation, s, h); });
+    const Error_stats ep = dilation_error(fandisk, positions(pout), s), ev = dilation_error(fandisk, vertices(vout), s);
+    std::printf("| %.3f | pmorph | %zu | %.2f | %.2f | %s | |\n", d, pout.size(), tp.wall, tp.cpu, format_stats(ep).c_str());
+    std::printf("| %.3f | OpenVDB | %zu vertices | %.2f | %.2f | %s | %.2f |\n", d, vout.points.size(), tv.wall, tv.cpu,
+                format_stats(ev).c_str(), tv.wall / tp.wall);
+    std::fflush(stdout);
+    if (!write_dir.empty()) {
+      char tag[32];
+      std::snprintf(tag, sizeof tag, "%.3f", d);
+      pmorph::write_point_cloud(write_dir + "/table2_pmorph_" + tag + ".ply", to_cloud(pout));
+      write_vdb_mesh(write_dir + "/table2_openvdb_" + tag + ".off", vout);
+    }
+  }
+  print_load();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string write_dir;
+  if (args.size() >= 2 && args[args.size() - 2] == "--write") {
+    write_dir = args.back();
+    args.resize(args.size() - 2);
+  }
+  const std::string what = args.empty() ? "dilate" : args[0];
+  const int repeats = args.size() > 1 ? std::max(1, std::atoi(args[1].c_str())) : 2;
+  openvdb::initialize();
+  std::printf("OpenVDB %s, pmorph %s\n", openvdb::getLibraryVersionString().c_str(), PMORPH_VERSION_STRING);
+  print_load();
+  const Fandisk fandisk;
+  const Vdb_mesh mesh = to_vdb(fandisk.mesh);
+  const double diagonal = fandisk.diagonal(), s = 0.03 * diagonal, h = 0.003 * diagonal;
+  if (what == "table2") {
+    table2(fandisk, mesh, write_dir);
+    return 0;
+  }
+  // The accuracy benchmark's input: pmorph's Poisson-disk sampler at 0.2 % of the diagonal.
+  const pmorph::Oriented_point_cloud samples = fandisk.sample(0.002);
+  const Point_set input = to_point_set(samples);
+  std::printf("fandisk: %zu faces, diagonal %.6g; pmorph input: %zu samples (mesh sampler, spacing 0.2 %%)\n",
+              std::size_t(fandisk.mesh.number_of_faces()), diagonal, samples.size());
+  if (what == "dilate") {
+    const std::vector<Vector3> exact = fandisk.reference.offset_surface_points(samples, s, 2);
+    compare(fandisk, input, mesh, Operation::dilation, s, h, repeats,
+            [&](const std::vector<Vector3>& x) { return dilation_error(fandisk, x, s); }, &exact, write_dir);
+  } else if (what == "close-open") {
+    const Offset_boundary_reference dilated(fandisk, samples, s), eroded(fandisk, samples, -s);
+    std::printf("references: %zu exact points on the boundary of the dilation, %zu on that of the erosion\n",
+                dilated.size(), eroded.size());
+    compare(fandisk, input, mesh, Operation::closing, s, h, repeats,
+            [&](const std::vector<Vector3>& x) { return dilated.error(x, s, diagonal); }, nullptr, write_dir);
+    compare(fandisk, input, mesh, Operation::opening, s, h, repeats,
+            [&](const std::vector<Vector3>& x) { return eroded.error(x, s, diagonal); }, nullptr, write_dir);
+  } else {
+    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2] [repeats] [--write DIR]\n");
+    return 2;
+  }
+  return 0;
+}

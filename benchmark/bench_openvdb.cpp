@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
   const std::string what = args.empty() ? "dilate" : args[0];
   const int repeats = args.size() > 1 ? std::max(1, std::atoi(args[1].c_str())) : 2;
   openvdb::initialize();
-  std::printf("OpenVDB %s, pmorph %s\n", openvdb::getLibraryVersionString().c_str(), PMORPH_VERSION_STRING);
+  std::printf("OpenVDB %s, pmorph %s\n", openvdb::getLibraryVersionString(), PMORPH_VERSION_STRING);
   print_load();
   const Fandisk fandisk;
   const Vdb_mesh mesh = to_vdb(fandisk.mesh);

@@ -24,12 +24,12 @@ namespace {
 class Hash_grid {
  public:
   explicit Hash_grid(double cell) : cell_(cell) {}
-  std::int64_t key(const Vector3& p) const { return key(coords(p)); }
+  std::int64_t key(const Vector3& p) const { return cell_key(coords(p)); }
   std::array<std::int64_t, 3> coords(const Vector3& p) const {
     return {std::int64_t(std::floor(p.x() / cell_)), std::int64_t(std::floor(p.y() / cell_)),
             std::int64_t(std::floor(p.z() / cell_))};
   }
-  static std::int64_t key(const std::array<std::int64_t, 3>& c) {
+  static std::int64_t cell_key(const std::array<std::int64_t, 3>& c) {
     return (c[0] & 0x1fffff) | ((c[1] & 0x1fffff) << 21) | ((c[2] & 0x1fffff) << 42);
   }
   void insert(const Vector3& p, std::size_t index) { cells_[key(p)].push_back(index); }
@@ -40,7 +40,7 @@ class Hash_grid {
     for (std::int64_t dx = -1; dx <= 1; ++dx)
       for (std::int64_t dy = -1; dy <= 1; ++dy)
         for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          const auto it = cells_.find(cell_key({c[0] + dx, c[1] + dy, c[2] + dz}));
           if (it == cells_.end()) continue;
           for (std::size_t i : it->second)
             if (f(i)) return true;

@@ -92,8 +92,8 @@ struct Point_sum_report {
 // The point-based Minkowski sum (Lien 2007, as the paper describes it in Sec. 2): every element sample added to
 // every input point (the superset, N x M points, streamed rather than stored), the points inside the sum removed
 // (inside: strictly inside the element translated to some other input point, i.e. closer than s in the
-// element's norm, Euclidean for the ball and L-infinity for the cube; the survivors are the boundary of the
-// union of translated elements), then decimated to the d-cover by a Poisson-disk pass (a survivor is kept
+// element's norm, Euclidean for the ball and L-infinity for the cube, or inside the shape by the point cloud's
+// normals; the survivors are the outer boundary of the union of translated elements), then decimated to the d-cover by a Poisson-disk pass (a survivor is kept
 // when no kept point is closer than h, in input order). Neighbour lists in the element's reach (sorted near to
 // far so most interior candidates stop at the first test) and TBB over the input points make it efficient.
 pmorph::Oriented_point_cloud point_minkowski_sum(const pmorph::Oriented_point_cloud& input,
@@ -130,7 +130,17 @@ pmorph::Oriented_point_cloud point_minkowski_sum(const pmorph::Oriented_point_cl
             break;
           }
         }
-        if (!interior) survivors[i].push_back(x, element.normals[k]);
+        if (interior) continue;
+        // Inside the shape itself (the sum covers it too): behind the tangent plane of the nearest sample, the
+        // point cloud's inside test (it is p for the ball: every other sample is at least s away).
+        std::size_t nearest = i;
+        double best = (x - p).squaredNorm();
+        for (std::uint32_t j : neighbours[i]) {
+          const double d = (x - input.points[j]).squaredNorm();
+          if (d < best) best = d, nearest = j;
+        }
+        if ((x - input.points[nearest]).dot(input.normals[nearest]) < 0) continue;
+        survivors[i].push_back(x, element.normals[k]);
       }
     });
   });

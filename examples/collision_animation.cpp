@@ -46,6 +46,8 @@ int main() {
   // `solid` option; the paper's test sees only crossing surfaces).
   pmorph::Collision_options options;
   options.solid = true;
+  pmorph::Tldi_workspace workspace;  // the rasterizer's buffers, reused by every frame
+  options.workspace = &workspace;
   const int frames = 6;
   int colliding_frames = 0;
   for (int f = 0; f < frames; ++f) {

@@ -142,6 +142,37 @@ TEST(Tldi, NestedSpheresGiveTwoLayersPerShell) {
       }
 }
 
+// A workspace reused across frames of different sizes and cameras changes nothing: each frame equals the
+// same frame computed with fresh buffers, and a TLDI built between collision frames is unaffected.
+TEST(TldiCollision, ReusedWorkspaceGivesTheSameFrames) {
+  const pmorph::Splat_cloud a = sphere(Vector3::Zero(), 0.5, 6000), small = sphere(Vector3::Zero(), 0.3, 2000);
+  pmorph::Tldi_workspace workspace;
+  for (int frame = 0; frame < 6; ++frame) {
+    pmorph::Splat_cloud b = frame % 2 ? small : a;
+    b.transform[3] = 0.95 - 0.12 * frame;
+    const int res = frame % 3 == 0 ? 130 : 67;
+    pmorph::Collision_options fresh, reused;
+    reused.workspace = &workspace;
+    const pmorph::Collision_result x = pmorph::collide(a, b, camera(res), fresh);
+    const pmorph::Collision_result y = pmorph::collide(a, b, camera(res), reused);
+    EXPECT_EQ(x.collides, y.collides) << frame;
+    EXPECT_EQ(x.colliding_pixels, y.colliding_pixels) << frame;
+    EXPECT_EQ(x.distance, y.distance) << frame;
+    EXPECT_EQ(x.layers_built_a, y.layers_built_a) << frame;
+    EXPECT_EQ(x.layers_built_b, y.layers_built_b) << frame;
+    const pmorph::Tldi t1 = pmorph::build_tldi(b, camera(res));
+    const pmorph::Tldi t2 = pmorph::build_tldi(b, camera(res), std::size_t(-1), true, &workspace);
+    ASSERT_EQ(t1.total_layers(), t2.total_layers());
+    for (int j = 0; j < res; ++j)
+      for (int i = 0; i < res; ++i) {
+        ASSERT_EQ(t1.number_of_layers(i, j), t2.number_of_layers(i, j));
+        for (std::size_t k = 0; k < t1.number_of_layers(i, j); ++k)
+          ASSERT_EQ(t1.layer(i, j, k).centre, t2.layer(i, j, k).centre);
+      }
+  }
+  EXPECT_GT(workspace.memory_bytes(), 0u);
+}
+
 TEST(Tldi, StackLongerThan128SegmentsIsSplit) {
   // Points on the view axis 0.25 r apart from depth 3 to 5: one contiguous stack 2 / (2 r) = 500 segments
   // deep, so the 128-bit array splits it into ceil(500 / 128) = 4 contiguous layers.

@@ -3,6 +3,7 @@
 #define PMORPH_COLLISION_COLLIDE_H
 
 #include <pmorph/collision/splat_cloud.h>
+#include <pmorph/collision/tldi.h>
 #include <pmorph/render/camera.h>
 
 #include <CGAL/tags.h>
@@ -32,6 +33,8 @@ struct Collision_options {
   /// between pixel samples) is a collision too. Needs all layers at the pixels both clouds cover.
   bool solid = false;
   bool parallel = true;
+  /// Optional buffers reused from one call to the next (see Tldi_workspace); not owned.
+  Tldi_workspace* workspace = nullptr;
 };
 
 /// \ingroup PkgPmorphRef
@@ -50,9 +53,9 @@ struct Collision_result {
   std::size_t early_decided_pixels = 0;                ///< pixels settled by the early rejection test
   std::size_t shared_pixels = 0;                       ///< pixels covered by both clouds
   std::size_t points_drawn_a = 0, points_drawn_b = 0;  ///< points inside the depth range (others culled)
-  double build_ms = 0;  ///< rasterization of both clouds (fragment lists: visibility + stacking input)
-  double query_ms = 0;  ///< layer construction on demand, early rejection and comparison
-  std::size_t peak_bytes = 0;  ///< fragment lists + per-pixel query state
+  double build_ms = 0;  ///< projection of both clouds and binning into the screen tiles both touch
+  double query_ms = 0;  ///< per shared tile: fragment lists, layers on demand, early rejection, comparison
+  std::size_t peak_bytes = 0;  ///< rasterizer buffers (workspace) + per-tile query state
 };
 
 /// Collision of two engine-form clouds seen by `camera`. Per pixel: the early rejection test (front layer

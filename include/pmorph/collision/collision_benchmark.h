@@ -27,14 +27,18 @@ struct Collision_benchmark_options {
   std::vector<int> table3_resolutions{256, 512, 1024};
   std::vector<double> table3_splat_scales{1.0, 3.0, 5.0};
   std::vector<double> noise_levels{0.0, 0.25, 0.5, 0.75, 1.0};  ///< sigma = n * mean radius
-  std::string output_directory = ".";  ///< CSV files go there
+  /// Which parts to run: "accuracy" (Table 1, 2, Fig. 8, 10), "scaling", "table3", "noise".
+  std::vector<std::string> parts{"accuracy", "scaling", "table3", "noise"};
+  std::string output_directory = ".";  ///< CSV and PNG files go there
   std::uint64_t seed = 0;
   Progress_callback callback;
 };
 
 /// Runs the benchmark and prints its tables (markdown) on `out`; writes per-distance CSV files
-/// (collision_accuracy_<model>.csv: distance, cases, collisions, FN, FP per rho, TLDI and k-d tree ms)
-/// and collision_scaling.csv. Ground truth: exact triangle-triangle intersection of the two meshes
+/// (collision_accuracy_<model>.csv: distance, cases, collisions, FN, FP per rho for the paper's surface
+/// test and for the solid mode, TLDI and k-d tree ms), the plots collision_fig8_accuracy.png and
+/// collision_fig10_runtime.png, and collision_scaling.csv. The exact ground truth of each pose grid is
+/// cached in collision_truth_<model>_<points>_<distances>x<steps>.txt and reused by later runs. Ground truth: exact triangle-triangle intersection of the two meshes
 /// (AABB tree of A against every triangle of B) or containment of one in the other
 /// (Side_of_triangle_mesh), i.e. CGAL::Polygon_mesh_processing::do_intersect plus the bounded-side test.
 /// Throws Input_error for unreadable models.

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <type_traits>
 #include <vector>
 
@@ -27,44 +28,88 @@ struct Tldi_layer {
   double far_depth() const { return double(centre) + half_thickness; }
 };
 
+namespace internal {
+struct Tldi_workspace_impl;
+}
+
 /// \ingroup PkgPmorphRef
-/// A TLDI: for every pixel the layers of the thickened boundary, front to back (non-overlapping).
+/// The buffers of the rasterizer (footprints, tile bins, per-tile fragment lists, per-tile query state),
+/// kept from one call of build_tldi / collide to the next: a scene re-rasterized every frame then reuses
+/// them instead of allocating and clearing them again. One workspace serves one call at a time; results
+/// do not depend on whether (or which) workspace is given.
+class Tldi_workspace {
+ public:
+  Tldi_workspace();
+  ~Tldi_workspace();
+  Tldi_workspace(Tldi_workspace&&) noexcept;
+  Tldi_workspace& operator=(Tldi_workspace&&) noexcept;
+  /// Bytes currently held by the buffers.
+  std::size_t memory_bytes() const;
+  internal::Tldi_workspace_impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<internal::Tldi_workspace_impl> impl_;
+};
+
+/// \ingroup PkgPmorphRef
+/// A TLDI: for every pixel the layers of the thickened boundary, front to back (non-overlapping). Stored
+/// by 32 x 32 screen tiles: only tiles holding a layer have per-pixel offsets.
 class Tldi {
  public:
+  static constexpr int tile_size = 32;
   Tldi() = default;
   const Camera& camera() const { return camera_; }
   int width() const { return camera_.width; }
   int height() const { return camera_.height; }
   /// Layers of pixel (i, j), i the column, j the row from the top.
-  std::size_t number_of_layers(int i, int j) const { return offsets_[pixel(i, j) + 1] - offsets_[pixel(i, j)]; }
-  const Tldi_layer& layer(int i, int j, std::size_t k) const { return layers_[offsets_[pixel(i, j)] + k]; }
+  std::size_t number_of_layers(int i, int j) const {
+    const std::uint32_t* o = offsets(i, j);
+    return o ? o[1] - o[0] : 0;
+  }
+  const Tldi_layer& layer(int i, int j, std::size_t k) const { return layers_[offsets(i, j)[0] + k]; }
   std::size_t total_layers() const { return layers_.size(); }
   std::size_t max_layers() const { return max_layers_; }
+  /// Pixels holding at least one layer.
+  std::size_t covered_pixels() const { return covered_pixels_; }
   /// Points whose centre lay in the camera's depth range (the others are culled).
   std::size_t points_drawn() const { return points_drawn_; }
-  /// Bytes of the finished structure (per-pixel offsets + layers); sizeof(Tldi_layer) = 8 per pixel-layer.
+  /// Bytes of the finished structure: sizeof(Tldi_layer) = 8 per pixel-layer, 4 per pixel of the tiles
+  /// holding layers (offsets), 4 per tile.
   std::size_t memory_bytes() const {
-    return offsets_.size() * sizeof(std::uint32_t) + layers_.size() * sizeof(Tldi_layer);
+    return (tile_slot_.size() + offsets_.size()) * sizeof(std::uint32_t) + layers_.size() * sizeof(Tldi_layer);
   }
-  /// Peak bytes used while building (fragment lists included).
+  /// Peak bytes used while building (rasterizer buffers included).
   std::size_t peak_build_bytes() const { return peak_build_bytes_; }
 
-  friend Tldi build_tldi(const Splat_cloud&, const Camera&, std::size_t, bool);
+  friend Tldi build_tldi(const Splat_cloud&, const Camera&, std::size_t, bool, Tldi_workspace*);
 
  private:
-  std::size_t pixel(int i, int j) const { return std::size_t(j) * camera_.width + i; }
+  static constexpr std::uint32_t no_tile = std::numeric_limits<std::uint32_t>::max();
+  static constexpr std::size_t tile_pixels = std::size_t(tile_size) * tile_size;
+  /// The pixel's offsets pair into layers_, or null when its tile holds no layer.
+  const std::uint32_t* offsets(int i, int j) const {
+    const std::size_t t = std::size_t(j / tile_size) * tiles_x_ + std::size_t(i / tile_size);
+    if (tile_slot_.empty() || tile_slot_[t] == no_tile) return nullptr;
+    return offsets_.data() + tile_slot_[t] * (tile_pixels + 1) + std::size_t(j % tile_size) * tile_size +
+           std::size_t(i % tile_size);
+  }
   Camera camera_;
-  std::vector<std::uint32_t> offsets_;
+  std::size_t tiles_x_ = 0;
+  std::vector<std::uint32_t> tile_slot_;  // per tile: its block of offsets_, or no_tile
+  std::vector<std::uint32_t> offsets_;    // per stored tile: tile_pixels + 1 offsets (row-major in the tile)
   std::vector<Tldi_layer> layers_;
   std::size_t max_layers_ = 0;
+  std::size_t covered_pixels_ = 0;
   std::size_t points_drawn_ = 0;
   std::size_t peak_build_bytes_ = 0;
 };
 
 /// Builds the TLDI of an engine-form cloud: at most `max_layers` layers per pixel (front to back).
 /// Throws Parameter_error for a bad camera, Input_error for bad radii. An empty cloud gives an empty TLDI.
+/// `workspace` (optional) keeps the rasterizer's buffers for the next call.
 Tldi build_tldi(const Splat_cloud& cloud, const Camera& camera,
-                std::size_t max_layers = std::numeric_limits<std::size_t>::max(), bool parallel = true);
+                std::size_t max_layers = std::numeric_limits<std::size_t>::max(), bool parallel = true,
+                Tldi_workspace* workspace = nullptr);
 
 /// \ingroup PkgPmorphRef
 /// Builds the TLDI of `points` seen by `camera`. Named parameters: point_map (Point_set_3 needs none),

@@ -49,9 +49,17 @@ class Camera_view {
     return Vector3(right_.dot(d), up_.dot(d), forward_.dot(d));
   }
   /// Continuous pixel coordinates (x to the right, y downwards) of a view-frame point with z > 0.
-  void to_pixel(const Vector3& v, double& px, double& py) const;
+  /// (Inline: the rasterizer calls it once per point per frame.)
+  void to_pixel(const Vector3& v, double& px, double& py) const {
+    const double s = camera_.projection == Camera::Projection::perspective ? 1.0 / v.z() : 1.0;
+    px = (v.x() * s / half_width_ * 0.5 + 0.5) * camera_.width;
+    py = (0.5 - v.y() * s / half_height_ * 0.5) * camera_.height;
+  }
   /// Pixels per scene unit for a length parallel to the image plane at view depth z.
-  double pixels_per_unit(double z) const;
+  double pixels_per_unit(double z) const {
+    const double s = camera_.projection == Camera::Projection::perspective ? 1.0 / z : 1.0;
+    return s * camera_.height / (2.0 * half_height_);
+  }
   /// Length of the view ray through the centre of pixel (i, j) per unit of view depth (1 when orthographic):
   /// multiplies a depth difference to give the distance along that ray.
   double ray_length_factor(int i, int j) const;

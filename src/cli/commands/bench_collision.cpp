@@ -14,6 +14,8 @@ struct Bench_options {
   Collision_benchmark_options run;
   std::string rhos = "1,0.5,0.25,0.1,0.05,0.01,0.005";
   std::string sizes = "36000,173000,544000,1000000,2000000";
+  std::string parts = "accuracy,scaling,table3,noise";
+  std::string resolutions = "256,512,1024";
   bool no_baseline = false;
 };
 
@@ -37,6 +39,10 @@ const bool registered = register_command(
        sub.add_option("--reduced-steps", options->run.reduced_steps, "Rotation steps of Table 3 and the noise study")
            ->capture_default_str();
        sub.add_option("--output-dir", options->run.output_directory, "Where the CSV files go")->capture_default_str();
+       sub.add_option("--parts", options->parts, "Parts to run: accuracy, scaling, table3, noise (comma-separated)")
+           ->capture_default_str();
+       sub.add_option("--table3-resolutions", options->resolutions, "Resolutions of Table 3 (comma-separated)")
+           ->capture_default_str();
        sub.add_flag("--no-baseline", options->no_baseline, "Skip the k-d tree baseline");
        return std::function<int(Context&)>([options](Context& ctx) {
          options->run.compression_factors = parse_list(options->rhos, "--rho");
@@ -46,6 +52,20 @@ const bool registered = register_command(
              if (!(n >= 100)) throw Usage_error("--sizes: each size must be at least 100");
              options->run.scaling_sizes.push_back(std::size_t(n));
            }
+         options->run.parts.clear();
+         for (std::size_t begin = 0; begin <= options->parts.size();) {
+           const std::size_t end = std::min(options->parts.find(',', begin), options->parts.size());
+           const std::string part = options->parts.substr(begin, end - begin);
+           if (part != "accuracy" && part != "scaling" && part != "table3" && part != "noise")
+             throw Usage_error("--parts: unknown part '" + part + "' (accuracy, scaling, table3, noise)");
+           options->run.parts.push_back(part);
+           begin = end + 1;
+         }
+         options->run.table3_resolutions.clear();
+         for (double r : parse_list(options->resolutions, "--table3-resolutions")) {
+           if (!(r >= 1 && r <= 16384)) throw Usage_error("--table3-resolutions: each must be in [1, 16384]");
+           options->run.table3_resolutions.push_back(int(r));
+         }
          options->run.baseline = !options->no_baseline;
          options->run.seed = ctx.seed;
          options->run.callback = ctx.progress("bench");

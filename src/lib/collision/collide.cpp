@@ -1,4 +1,5 @@
-#include "layer_peeling.h"
+#include "collide_variants.h"
+#include "tldi_workspace.h"
 
 #include <pmorph/collision/collide.h>
 #include <pmorph/internal/parallel.h>
@@ -13,6 +14,7 @@ namespace pmorph {
 
 namespace {
 
+using internal::Compression_variant;
 using internal::Layer_peeler;
 using internal::Peeled_layer;
 
@@ -62,12 +64,20 @@ internal::Splat_source source_of(const Splat_cloud& cloud) {
   return source;
 }
 
+/// What one tile contributes to a result (reduced in tile order: deterministic).
+struct Tile_result {
+  std::vector<std::uint32_t> colliding;
+  double distance = std::numeric_limits<double>::infinity();
+  std::uint64_t labels = 0;
+  std::size_t shared = 0, early = 0, layers_a = 0, layers_b = 0, built_a = 0, built_b = 0;
+};
+
 std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vector<const Splat_cloud*>& parts,
                                            bool labelled, const Camera& camera, const Collision_options& options,
-                                           const std::vector<double>& rhos) {
+                                           const std::vector<Compression_variant>& variants) {
   const Camera_view view(camera);
-  for (double rho : rhos)
-    if (!(rho >= 0) || !std::isfinite(rho)) throw Parameter_error("compression_factor: must be finite and >= 0");
+  for (const Compression_variant& v : variants)
+    if (const double rho = v.compression_factor; !(rho >= 0) || !std::isfinite(rho)) throw Parameter_error("compression_factor: must be finite and >= 0");
   if (labelled && parts.size() > 64) throw Parameter_error("collide_many: at most 64 small clouds per pass");
   a.validate("cloud A");
   std::vector<internal::Splat_source> b_sources;
@@ -78,51 +88,52 @@ std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vec
     part_base.push_back(part_base.back() + parts[k]->points.size());
   }
   const internal::Fragment_labels labels{part_base.data(), labelled ? parts.size() : 0};
+  Tldi_workspace local_workspace;
+  internal::Tldi_workspace_impl& ws = (options.workspace ? *options.workspace : local_workspace).impl();
 
+  // Both clouds projected and counted per tile; only the tiles both touch are binned (the early rejection
+  // of whole screen regions: elsewhere no pixel can see both clouds, so no fragment is ever made there).
   const auto build_start = std::chrono::steady_clock::now();
-  const internal::Fragment_buffer fa = internal::rasterize_splats(view, {source_of(a)}, options.parallel);
-  const internal::Fragment_buffer fb = internal::rasterize_splats(view, b_sources, options.parallel);
+  internal::Splat_tiles& fa = ws.a;
+  internal::Splat_tiles& fb = ws.b;
+  fa.project(view, {source_of(a)}, options.parallel);
+  fb.project(view, b_sources, options.parallel);
+  const std::size_t tile_count = fa.tile_count();
+  ws.active.assign(tile_count, 0);
+  std::vector<std::uint32_t> shared_tiles;
+  for (std::size_t t = 0; t < tile_count; ++t)
+    if (fa.tile_touches(t) && fb.tile_touches(t)) {
+      ws.active[t] = 1;
+      shared_tiles.push_back(std::uint32_t(t));
+    }
+  fa.bin(&ws.active, options.parallel);
+  fb.bin(&ws.active, options.parallel);
   const double build_ms = milliseconds_since(build_start);
+  const int w = camera.width;
+
   std::vector<Collision_result> results;
-  for (double rho : rhos) {
+  std::vector<Tile_result> tile_results(shared_tiles.size());
+  for (const Compression_variant& variant : variants) {
+    const double rho = variant.compression_factor;
+    const bool solid = variant.solid;
     Collision_result result;
     result.build_ms = build_ms;
-    result.points_drawn_a = fa.points_drawn;
-    result.points_drawn_b = fb.points_drawn;
-
+    result.points_drawn_a = fa.points_drawn();
+    result.points_drawn_b = fb.points_drawn();
     const auto query_start = std::chrono::steady_clock::now();
-    const int w = camera.width;
-    // Only the pixels both clouds can touch: the intersection of their screen rectangles.
-    const int rx0 = std::max(fa.x0, fb.x0), ry0 = std::max(fa.y0, fb.y0);
-    const int rx1 = std::min(fa.x1, fb.x1), ry1 = std::min(fa.y1, fb.y1);
-    const std::size_t rw = rx1 > rx0 ? std::size_t(rx1 - rx0) : 0;
-    const std::size_t pixels = ry1 > ry0 ? rw * std::size_t(ry1 - ry0) : 0;
-    auto image_pixel = [&](std::size_t r) { return (ry0 + r / rw) * std::size_t(w) + rx0 + r % rw; };
-    // Per-pixel state, each pixel writing only its own slots (deterministic with any schedule).
-    std::vector<std::uint8_t> state(pixels, 0);  // bit 0 colliding, bit 1 shared, bit 2 decided early
-    std::vector<float> pixel_gap(pixels, std::numeric_limits<float>::infinity());
-    std::vector<std::uint16_t> built_a(pixels, 0), built_b(pixels, 0);
-    std::vector<std::uint64_t> pixel_labels(labelled ? pixels : 0, 0);
     std::atomic<bool> found{false};
 
-    auto peel_all = [](const internal::Fragment_buffer& f, std::size_t p, internal::Fragment_labels l,
-                       std::vector<Peeled_layer>& out) {
-      out.clear();
-      Layer_peeler peeler(f.begin(p), f.end(p), l);
-      Peeled_layer layer;
-      while (peeler.next(layer)) out.push_back(layer);
-    };
     // Two sorted, internally disjoint interval lists: advance the one ending first; adjacent pairs in depth
     // order are all compared, so the smallest gap is found too.
-    auto merge = [&](auto&& next_a, auto&& next_b, std::size_t p, double& best) {
+    auto merge = [&](auto&& next_a, auto&& next_b, bool& hit, std::uint64_t& hit_labels, double& best) {
       Peeled_layer la, lb;
       bool has_a = next_a(la), has_b = next_b(lb);
       while (has_a && has_b) {
         const Interval ia = compress(la, rho), ib = compress(lb, rho);
         if (overlap(ia, ib)) {
-          state[p] |= 1;
+          hit = true;
           if (!labelled) return;
-          pixel_labels[p] |= lb.labels;
+          hit_labels |= lb.labels;
         } else {
           best = std::min(best, gap(ia, ib));
         }
@@ -132,84 +143,111 @@ std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vec
           has_b = next_b(lb);
       }
     };
-    auto query = [&](std::size_t begin, std::size_t end) {
-      if (!options.all_colliding_pixels && found.load(std::memory_order_relaxed)) return;
-      std::vector<Peeled_layer> layers_a, layers_b;
-      for (std::size_t p = begin; p < end; ++p) {
-        const std::size_t pixel = image_pixel(p);
-        if (fa.begin(pixel) == fa.end(pixel) || fb.begin(pixel) == fb.end(pixel)) continue;
-        state[p] |= 2;
-        const double factor = view.ray_length_factor(int(pixel % w), int(pixel / w));
-        double best = std::numeric_limits<double>::infinity();
-        if (options.early_rejection || options.solid) {
-          // Sec. 6.2: the front layer of each cloud against the back layer of the other. The back layer is
-          // the last one peeled front to back, so the early answer is the full test's answer; the layers stay
-          // in `layers_a/layers_b` and are reused when the test does not decide ("already computed layers").
-          peel_all(fa, pixel, {}, layers_a);
-          peel_all(fb, pixel, labels, layers_b);
-          built_a[p] = std::uint16_t(std::min<std::size_t>(layers_a.size(), UINT16_MAX));
-          built_b[p] = std::uint16_t(std::min<std::size_t>(layers_b.size(), UINT16_MAX));
-          const Interval ia = compress(layers_a.front(), rho), ib = compress(layers_b.front(), rho);
-          const Interval ia_back = compress(layers_a.back(), rho), ib_back = compress(layers_b.back(), rho);
-          bool decided = false;
-          if (options.solid && !labelled && (inside(layers_b, layers_a, rho) || inside(layers_a, layers_b, rho))) {
-            state[p] |= 1;
+    auto peel_all = [](const internal::Tile_fragments& f, int i, int j, internal::Fragment_labels l,
+                       std::vector<Peeled_layer>& out) {
+      out.clear();
+      Layer_peeler peeler(f.begin(i, j), f.end(i, j), l);
+      Peeled_layer layer;
+      while (peeler.next(layer)) out.push_back(layer);
+    };
+    // Per pixel; returns false when the frame may stop (a collision, and not every pixel is wanted).
+    auto query_pixel = [&](internal::Tile_scratch& s, int i, int j, Tile_result& tr) {
+      const internal::Tile_fragments &ta = s.a, &tb = s.b;
+      if (ta.empty(i, j) || tb.empty(i, j)) return;
+      ++tr.shared;
+      const std::size_t pixel = std::size_t(j) * w + i;
+      const double factor = view.ray_length_factor(i, j);
+      double best = std::numeric_limits<double>::infinity();
+      bool hit = false;
+      std::uint64_t hit_labels = 0;
+      std::size_t na = 0, nb = 0;
+      bool decided = false;
+      if (options.early_rejection || solid) {
+        // Sec. 6.2: the front layer of each cloud against the back layer of the other. The back layer is
+        // the last one peeled front to back, so the early answer is the full test's answer; the layers stay
+        // in `layers_a/layers_b` and are reused when the test does not decide ("already computed layers").
+        std::vector<Peeled_layer>& layers_a = s.layers_a;
+        std::vector<Peeled_layer>& layers_b = s.layers_b;
+        peel_all(ta, i, j, {}, layers_a);
+        peel_all(tb, i, j, labels, layers_b);
+        na = layers_a.size();
+        nb = layers_b.size();
+        const Interval ia = compress(layers_a.front(), rho), ib = compress(layers_b.front(), rho);
+        const Interval ia_back = compress(layers_a.back(), rho), ib_back = compress(layers_b.back(), rho);
+        if (solid && !labelled && (inside(layers_b, layers_a, rho) || inside(layers_a, layers_b, rho))) {
+          hit = decided = true;
+        } else if (options.early_rejection) {
+          if (!labelled && (overlap(ia, ib_back) || overlap(ib, ia_back))) {
+            hit = decided = true;
+          } else if (ia.near_depth > ib_back.far_depth) {  // all of A behind all of B here
+            best = ia.near_depth - ib_back.far_depth;
             decided = true;
-          } else if (options.early_rejection) {
-            if (!labelled && (overlap(ia, ib_back) || overlap(ib, ia_back))) {
-              state[p] |= 1;
-              decided = true;
-            } else if (ia.near_depth > ib_back.far_depth) {  // all of A behind all of B here
-              best = ia.near_depth - ib_back.far_depth;
-              decided = true;
-            } else if (ib.near_depth > ia_back.far_depth) {
-              best = ib.near_depth - ia_back.far_depth;
-              decided = true;
-            }
+          } else if (ib.near_depth > ia_back.far_depth) {
+            best = ib.near_depth - ia_back.far_depth;
+            decided = true;
           }
-          if (decided) {
-            if (options.early_rejection) state[p] |= 4;
-            pixel_gap[p] = float(best * factor);
-            if (state[p] & 1) found = true;
-            continue;
-          }
-          std::size_t ka = 0, kb = 0;
-          merge(
-              [&](Peeled_layer& l) { return ka < layers_a.size() ? (l = layers_a[ka++], true) : false; },
-              [&](Peeled_layer& l) { return kb < layers_b.size() ? (l = layers_b[kb++], true) : false; }, p, best);
-        } else {
-          // Layers of both clouds on demand, merged in depth order: each layer of B meets only the layers of
-          // A it lies between, and the pixel stops at its first overlap.
-          Layer_peeler pa(fa.begin(pixel), fa.end(pixel)), pb(fb.begin(pixel), fb.end(pixel), labels);
-          std::uint16_t na = 0, nb = 0;
-          merge([&](Peeled_layer& l) { return pa.next(l) ? (++na, true) : false; },
-                [&](Peeled_layer& l) { return pb.next(l) ? (++nb, true) : false; }, p, best);
-          built_a[p] = na;
-          built_b[p] = nb;
         }
-        pixel_gap[p] = float(best * factor);
-        if (state[p] & 1) found = true;
+        if (decided && options.early_rejection) ++tr.early;
+        if (!decided) {
+          std::size_t ka = 0, kb = 0;
+          merge([&](Peeled_layer& l) { return ka < layers_a.size() ? (l = layers_a[ka++], true) : false; },
+                [&](Peeled_layer& l) { return kb < layers_b.size() ? (l = layers_b[kb++], true) : false; }, hit,
+                hit_labels, best);
+        }
+      } else {
+        // Layers of both clouds on demand, merged in depth order: each layer of B meets only the layers of
+        // A it lies between, and the pixel stops at its first overlap.
+        Layer_peeler pa(ta.begin(i, j), ta.end(i, j)), pb(tb.begin(i, j), tb.end(i, j), labels);
+        merge([&](Peeled_layer& l) { return pa.next(l) ? (++na, true) : false; },
+              [&](Peeled_layer& l) { return pb.next(l) ? (++nb, true) : false; }, hit, hit_labels, best);
+      }
+      na = std::min<std::size_t>(na, UINT16_MAX);
+      nb = std::min<std::size_t>(nb, UINT16_MAX);
+      tr.layers_a = std::max(tr.layers_a, na);
+      tr.layers_b = std::max(tr.layers_b, nb);
+      tr.built_a += na;
+      tr.built_b += nb;
+      tr.labels |= hit_labels;
+      tr.distance = std::min(tr.distance, double(float(best * factor)));
+      if (hit) {
+        tr.colliding.push_back(std::uint32_t(pixel));
+        found.store(true, std::memory_order_relaxed);
+      }
+    };
+    auto query_tiles = [&](std::size_t begin, std::size_t end) {
+      internal::Tile_scratch& scratch = ws.local();
+      for (std::size_t k = begin; k < end; ++k) {
+        Tile_result& tr = tile_results[k];
+        tr = Tile_result();
+        if (!options.all_colliding_pixels && found.load(std::memory_order_relaxed)) continue;
+        fa.fragments(shared_tiles[k], scratch.a);
+        fb.fragments(shared_tiles[k], scratch.b);
+        for (int j = scratch.a.y0; j < scratch.a.y1; ++j)
+          for (int i = scratch.a.x0; i < scratch.a.x1; ++i) {
+            if (!options.all_colliding_pixels && found.load(std::memory_order_relaxed)) break;
+            query_pixel(scratch, i, j, tr);
+          }
       }
     };
     if (options.parallel)
-      internal::chunked_for<CGAL::Parallel_if_available_tag>(pixels, query, {}, 2048);
+      internal::chunked_for<CGAL::Parallel_if_available_tag>(shared_tiles.size(), query_tiles, {}, 1);
     else
-      internal::chunked_for<CGAL::Sequential_tag>(pixels, query, {}, 2048);
+      internal::chunked_for<CGAL::Sequential_tag>(shared_tiles.size(), query_tiles, {}, 1);
 
     double distance = std::numeric_limits<double>::infinity();
     std::uint64_t colliding_labels = 0;
-    for (std::size_t p = 0; p < pixels; ++p) {
-      if (!(state[p] & 2)) continue;
-      ++result.shared_pixels;
-      if (state[p] & 4) ++result.early_decided_pixels;
-      if (state[p] & 1) result.colliding_pixels.push_back(std::uint32_t(image_pixel(p)));
-      if (labelled) colliding_labels |= pixel_labels[p];
-      distance = std::min(distance, double(pixel_gap[p]));
-      result.layers_a = std::max<std::size_t>(result.layers_a, built_a[p]);
-      result.layers_b = std::max<std::size_t>(result.layers_b, built_b[p]);
-      result.layers_built_a += built_a[p];
-      result.layers_built_b += built_b[p];
+    for (const Tile_result& tr : tile_results) {
+      result.shared_pixels += tr.shared;
+      result.early_decided_pixels += tr.early;
+      result.colliding_pixels.insert(result.colliding_pixels.end(), tr.colliding.begin(), tr.colliding.end());
+      colliding_labels |= tr.labels;
+      distance = std::min(distance, tr.distance);
+      result.layers_a = std::max(result.layers_a, tr.layers_a);
+      result.layers_b = std::max(result.layers_b, tr.layers_b);
+      result.layers_built_a += tr.built_a;
+      result.layers_built_b += tr.built_b;
     }
+    std::sort(result.colliding_pixels.begin(), result.colliding_pixels.end());
     result.collides = !result.colliding_pixels.empty();
     if (result.collides)
       result.distance = 0.0;
@@ -218,9 +256,8 @@ std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vec
     if (labelled)
       for (std::size_t k = 0; k < parts.size(); ++k) result.colliding_parts.push_back((colliding_labels >> k) & 1);
     result.query_ms = milliseconds_since(query_start);
-    result.peak_bytes = fa.memory_bytes() + fb.memory_bytes() +
-                        pixels * (sizeof(std::uint8_t) + sizeof(float) + 2 * sizeof(std::uint16_t)) +
-                        pixel_labels.size() * sizeof(std::uint64_t);
+    result.peak_bytes = ws.memory_bytes();
+    for (const Tile_result& tr : tile_results) result.peak_bytes += tr.colliding.capacity() * sizeof(std::uint32_t);
     results.push_back(std::move(result));
   }
   return results;
@@ -230,20 +267,30 @@ std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vec
 
 Collision_result collide(const Splat_cloud& a, const Splat_cloud& b, const Camera& camera,
                          const Collision_options& options) {
-  return collide_parts(a, {&b}, false, camera, options, {options.compression_factor}).front();
+  return collide_parts(a, {&b}, false, camera, options, {{options.compression_factor, options.solid}}).front();
 }
 
 std::vector<Collision_result> collide_for_each_compression(const Splat_cloud& a, const Splat_cloud& b,
                                                            const Camera& camera, const std::vector<double>& factors,
                                                            const Collision_options& options) {
-  return collide_parts(a, {&b}, false, camera, options, factors);
+  std::vector<Compression_variant> variants;
+  for (double rho : factors) variants.push_back({rho, options.solid});
+  return collide_parts(a, {&b}, false, camera, options, variants);
 }
 
 Collision_result collide_many(const Splat_cloud& large, const std::vector<Splat_cloud>& small, const Camera& camera,
                               const Collision_options& options) {
   std::vector<const Splat_cloud*> parts;
   for (const Splat_cloud& cloud : small) parts.push_back(&cloud);
-  return collide_parts(large, parts, true, camera, options, {options.compression_factor}).front();
+  return collide_parts(large, parts, true, camera, options, {{options.compression_factor, options.solid}}).front();
 }
+
+namespace internal {
+std::vector<Collision_result> collide_for_each_variant(const Splat_cloud& a, const Splat_cloud& b, const Camera& camera,
+                                                       const std::vector<Compression_variant>& variants,
+                                                       const Collision_options& options) {
+  return collide_parts(a, {&b}, false, camera, options, variants);
+}
+}  // namespace internal
 
 }  // namespace pmorph

@@ -1,7 +1,11 @@
+#include "benchmark_plot.h"
+#include "collide_variants.h"
+
 #include <pmorph/collision/collide.h>
 #include <pmorph/collision/collision_benchmark.h>
 #include <pmorph/collision/tldi.h>
 #include <pmorph/io/read_triangle_mesh.h>
+#include <pmorph/render/image.h>
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -18,6 +22,8 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <iomanip>
 #include <memory>
 #include <random>
@@ -233,14 +239,41 @@ Layer_statistics layer_statistics(const Tldi& tldi) {
 
 double median_build_ms(const Splat_cloud& cloud, const Camera& camera, Tldi* keep = nullptr) {
   std::vector<double> times;
+  Tldi_workspace workspace;
   for (int r = 0; r < 3; ++r) {
     const auto start = std::chrono::steady_clock::now();
-    Tldi tldi = build_tldi(cloud, camera);
+    Tldi tldi = build_tldi(cloud, camera, std::numeric_limits<std::size_t>::max(), true, &workspace);
     times.push_back(ms_since(start));
     if (keep && r == 0) *keep = std::move(tldi);
   }
   std::sort(times.begin(), times.end());
   return times[1];
+}
+
+/// The exact answers for a pose grid, read from the cache file when a previous run left it there
+/// (same model, points and grid), computed (and cached) otherwise.
+std::vector<char> cached_ground_truth(const Model& m, const std::vector<Pose>& grid, const std::string& path,
+                                      const std::function<void()>& progress) {
+  std::vector<char> truth;
+  std::ifstream in(path);
+  std::string line;
+  if (in && std::getline(in, line) && line.size() == grid.size() &&
+      line.find_first_not_of("01") == std::string::npos) {
+    for (char c : line) truth.push_back(c == '1');
+    return truth;
+  }
+  for (const Pose& pose : grid) {
+    truth.push_back(ground_truth(m, pose));
+    if (progress) progress();
+  }
+  std::ofstream out(path);
+  for (char c : truth) out << (c ? '1' : '0');
+  out << '\n';
+  return truth;
+}
+
+bool wants(const Collision_benchmark_options& options, const std::string& part) {
+  return std::find(options.parts.begin(), options.parts.end(), part) != options.parts.end();
 }
 
 }  // namespace
@@ -278,60 +311,93 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
 
   struct Model_summary {
     std::size_t cases = 0, collisions = 0;
-    std::vector<std::size_t> fn, fp;
+    std::vector<std::size_t> fn, fp, solid_fn, solid_fp;
     std::size_t kd_fn = 0, kd_fp = 0;
-    double tldi_ms = 0, kd_ms = 0, build_ms = 0, max_error = 0;
+    double tldi_ms = 0, kd_ms = 0, build_ms = 0, max_error = 0, max_solid_error = 0;
     std::size_t layers_max = 0;
     double layers_mean = 0;
+    std::vector<double> distance, error, solid_error, frame_ms, kd_frame_ms;  // per distance (Fig. 8, 10)
   };
   std::vector<Model_summary> summaries;
+  Tldi_workspace workspace;
+  collision.workspace = &workspace;
+  std::vector<internal::Compression_variant> variants;
+  for (int solid = 0; solid < 2; ++solid)
+    for (double rho : rhos) variants.push_back({rho, solid == 1});
+  const bool accuracy = wants(options, "accuracy");
   for (const auto& model : models) {
+    if (!accuracy) break;
     Model_summary s;
     s.fn.assign(rhos.size(), 0);
     s.fp.assign(rhos.size(), 0);
+    s.solid_fn.assign(rhos.size(), 0);
+    s.solid_fp.assign(rhos.size(), 0);
     Tldi full;
     s.build_ms = median_build_ms(model->cloud, camera, &full);
     const Layer_statistics ls = layer_statistics(full);
     s.layers_mean = ls.mean;
     s.layers_max = ls.max;
+    const std::vector<char> truth = cached_ground_truth(
+        *model, all_poses,
+        options.output_directory + "/collision_truth_" + model->name + "_" + std::to_string(model->cloud.points.size()) +
+            "_" + std::to_string(options.distances) + "x" + std::to_string(options.steps) + ".txt",
+        {});
     std::ofstream csv(options.output_directory + "/collision_accuracy_" + model->name + ".csv");
     csv << "distance,cases,collisions";
     for (double rho : rhos) csv << ",fn_rho" << rho << ",fp_rho" << rho;
-    csv << ",error_percent_rho" << rhos[main_rho] << ",tldi_ms,kd_tree_ms,kd_fn,kd_fp\n";
+    for (double rho : rhos) csv << ",solid_fn_rho" << rho << ",solid_fp_rho" << rho;
+    csv << ",error_percent_rho" << rhos[main_rho] << ",solid_error_percent_rho" << rhos[main_rho]
+        << ",tldi_ms,kd_tree_ms,kd_fn,kd_fp\n";
     const std::size_t per_distance = std::size_t(options.steps) * options.steps;
     for (int i = 0; i < options.distances; ++i) {
       std::size_t collisions = 0, kd_fn = 0, kd_fp = 0;
-      std::vector<std::size_t> fn(rhos.size(), 0), fp(rhos.size(), 0);
+      std::vector<std::size_t> fn(rhos.size(), 0), fp(rhos.size(), 0), sfn(rhos.size(), 0), sfp(rhos.size(), 0);
       double tldi_ms = 0, kd_ms = 0;
       for (std::size_t c = 0; c < per_distance; ++c) {
         const Pose& pose = all_poses[i * per_distance + c];
-        const bool truth = ground_truth(*model, pose);
+        const bool exact = truth[i * per_distance + c];
         Splat_cloud b = model->cloud;
         b.transform = pose.transform();
-        const std::vector<Collision_result> results = collide_for_each_compression(model->cloud, b, camera, rhos, collision);
+        // Both tests from one rasterization: results[r] the paper's, results[rhos.size() + r] solid.
+        const std::vector<Collision_result> results =
+            internal::collide_for_each_variant(model->cloud, b, camera, variants, collision);
         for (std::size_t r = 0; r < rhos.size(); ++r) {
-          fn[r] += truth && !results[r].collides;
-          fp[r] += !truth && results[r].collides;
+          fn[r] += exact && !results[r].collides;
+          fp[r] += !exact && results[r].collides;
+          sfn[r] += exact && !results[rhos.size() + r].collides;
+          sfp[r] += !exact && results[rhos.size() + r].collides;
         }
         tldi_ms += results[main_rho].build_ms + results[main_rho].query_ms;
         if (options.baseline) {
           const Kd_result kd = kd_tree_collide(model->cloud, b);
           kd_ms += kd.ms;
-          kd_fn += truth && !kd.collides;
-          kd_fp += !truth && kd.collides;
+          kd_fn += exact && !kd.collides;
+          kd_fp += !exact && kd.collides;
         }
-        collisions += truth;
+        collisions += exact;
         progress();
       }
       const double error = 100.0 * double(fn[main_rho] + fp[main_rho]) / per_distance;
+      const double solid_error = 100.0 * double(sfn[main_rho] + sfp[main_rho]) / per_distance;
       s.max_error = std::max(s.max_error, error);
+      s.max_solid_error = std::max(s.max_solid_error, solid_error);
+      s.distance.push_back(3.0 - 0.1 * i);
+      s.error.push_back(error);
+      s.solid_error.push_back(solid_error);
+      s.frame_ms.push_back(tldi_ms / per_distance);
+      s.kd_frame_ms.push_back(options.baseline ? kd_ms / per_distance : std::nan(""));
       csv << fixed(3.0 - 0.1 * i, 2) << ',' << per_distance << ',' << collisions;
       for (std::size_t r = 0; r < rhos.size(); ++r) csv << ',' << fn[r] << ',' << fp[r];
-      csv << ',' << error << ',' << tldi_ms / per_distance << ',' << kd_ms / per_distance << ',' << kd_fn << ','
-          << kd_fp << '\n';
+      for (std::size_t r = 0; r < rhos.size(); ++r) csv << ',' << sfn[r] << ',' << sfp[r];
+      csv << ',' << error << ',' << solid_error << ',' << tldi_ms / per_distance << ',' << kd_ms / per_distance << ','
+          << kd_fn << ',' << kd_fp << '\n';
+      csv.flush();
       s.cases += per_distance;
       s.collisions += collisions;
-      for (std::size_t r = 0; r < rhos.size(); ++r) s.fn[r] += fn[r], s.fp[r] += fp[r];
+      for (std::size_t r = 0; r < rhos.size(); ++r) {
+        s.fn[r] += fn[r], s.fp[r] += fp[r];
+        s.solid_fn[r] += sfn[r], s.solid_fp[r] += sfp[r];
+      }
       s.kd_fn += kd_fn;
       s.kd_fp += kd_fp;
       s.tldi_ms += tldi_ms;
@@ -340,40 +406,62 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
     summaries.push_back(s);
   }
 
-  out << "### Table 1: false negatives / false positives (% of all cases)\n\n| rho |";
-  for (const auto& m : models) out << ' ' << m->name << " FN | " << m->name << " FP |";
-  out << "\n|---|";
-  for (std::size_t k = 0; k < models.size(); ++k) out << "---|---|";
-  out << '\n';
-  for (std::size_t r = 0; r < rhos.size(); ++r) {
-    out << "| " << rhos[r] << " |";
-    for (const auto& s : summaries) out << ' ' << percent(s.fn[r], s.cases) << " | " << percent(s.fp[r], s.cases) << " |";
+  if (accuracy) {
+    out << "### Table 1: false negatives / false positives (% of all cases); surfaces (the paper's test) | solid mode\n\n| rho |";
+    for (const auto& m : models) out << ' ' << m->name << " FN | " << m->name << " FP |";
+    for (const auto& m : models) out << ' ' << m->name << " solid FN | " << m->name << " solid FP |";
+    out << "\n|---|";
+    for (std::size_t k = 0; k < 2 * models.size(); ++k) out << "---|---|";
     out << '\n';
+    for (std::size_t r = 0; r < rhos.size(); ++r) {
+      out << "| " << rhos[r] << " |";
+      for (const auto& s : summaries) out << ' ' << percent(s.fn[r], s.cases) << " | " << percent(s.fp[r], s.cases) << " |";
+      for (const auto& s : summaries)
+        out << ' ' << percent(s.solid_fn[r], s.cases) << " | " << percent(s.solid_fp[r], s.cases) << " |";
+      out << '\n';
+    }
+    if (options.baseline) {
+      out << "| k-d tree (balls r_a + max r_b) |";
+      for (const auto& s : summaries) out << ' ' << percent(s.kd_fn, s.cases) << " | " << percent(s.kd_fp, s.cases) << " |";
+      out << '\n';
+    }
+    out << "\n### Table 2: per model (means per case; rho " << rhos[main_rho] << ")\n\n"
+        << "| model | points | full TLDI build ms | layers mean / max | collision frame ms (both TLDIs + query) "
+           "| k-d tree frame ms | k-d / TLDI | error % | max error % over distances | solid error % | solid max error % "
+           "| colliding cases |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < summaries.size(); ++k) {
+      const auto& s = summaries[k];
+      const double tldi = s.tldi_ms / s.cases, kd = s.kd_ms / s.cases;
+      out << "| " << models[k]->name << " | " << models[k]->cloud.points.size() << " | " << fixed(s.build_ms) << " | "
+          << fixed(s.layers_mean, 2) << " / " << s.layers_max << " | " << fixed(tldi, 2) << " | "
+          << (options.baseline ? fixed(kd, 2) : "-") << " | " << (options.baseline ? fixed(kd / tldi, 2) : "-") << " | "
+          << percent(s.fn[main_rho] + s.fp[main_rho], s.cases) << " | " << fixed(s.max_error, 2) << " | "
+          << percent(s.solid_fn[main_rho] + s.solid_fp[main_rho], s.cases) << " | " << fixed(s.max_solid_error, 2)
+          << " | " << s.collisions << " / " << s.cases << " |\n";
+    }
+    // Fig. 8 (error against distance: solid lines the paper's test, dashed the solid mode) and Fig. 10
+    // (frame time against distance: solid lines TLDI, dashed the k-d tree); one colour per model.
+    const Rgb colours[] = {{31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189}};
+    std::vector<internal::Plot_series> fig8, fig10;
+    for (std::size_t k = 0; k < summaries.size(); ++k) {
+      const auto& s = summaries[k];
+      const Rgb c = colours[k % 4];
+      fig8.push_back({s.distance, s.error, c, false});
+      fig8.push_back({s.distance, s.solid_error, c, true});
+      fig10.push_back({s.distance, s.frame_ms, c, false});
+      if (options.baseline) fig10.push_back({s.distance, s.kd_frame_ms, c, true});
+    }
+    write_png(options.output_directory + "/collision_fig8_accuracy.png", internal::plot_lines(fig8));
+    write_png(options.output_directory + "/collision_fig10_runtime.png", internal::plot_lines(fig10));
+    out << "\nPer-distance accuracy error and runtime (Fig. 8, Fig. 10): collision_accuracy_<model>.csv, "
+           "collision_fig8_accuracy.png, collision_fig10_runtime.png\n\n";
+    out.flush();
   }
-  if (options.baseline) {
-    out << "| k-d tree (balls r_a + max r_b) |";
-    for (const auto& s : summaries) out << ' ' << percent(s.kd_fn, s.cases) << " | " << percent(s.kd_fp, s.cases) << " |";
-    out << '\n';
-  }
-  out << "\n### Table 2: per model (means per case; rho " << rhos[main_rho] << ")\n\n"
-      << "| model | points | full TLDI build ms | layers mean / max | collision frame ms (both TLDIs + query) "
-         "| k-d tree frame ms | k-d / TLDI | error % | max error % over distances | colliding cases |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|\n";
-  for (std::size_t k = 0; k < models.size(); ++k) {
-    const auto& s = summaries[k];
-    const double tldi = s.tldi_ms / s.cases, kd = s.kd_ms / s.cases;
-    out << "| " << models[k]->name << " | " << models[k]->cloud.points.size() << " | " << fixed(s.build_ms) << " | "
-        << fixed(s.layers_mean, 2) << " / " << s.layers_max << " | " << fixed(tldi, 2) << " | "
-        << (options.baseline ? fixed(kd, 2) : "-") << " | " << (options.baseline ? fixed(kd / tldi, 2) : "-") << " | "
-        << percent(s.fn[main_rho] + s.fp[main_rho], s.cases) << " | " << fixed(s.max_error, 2) << " | "
-        << s.collisions << " / " << s.cases << " |\n";
-  }
-  out << "\nPer-distance accuracy error and runtime (Fig. 8, Fig. 10): collision_accuracy_<model>.csv\n\n";
-  out.flush();
 
   // Build-time scaling and the dynamic frame against the k-d tree, on the first model.
   const Model& first = *models.front();
-  if (!options.scaling_sizes.empty()) {
+  if (wants(options, "scaling") && !options.scaling_sizes.empty()) {
     out << "### Scaling on " << first.name << " (uniform samples, resolution " << options.resolution << "^2)\n\n"
         << "| points | full TLDI build ms | ms per 100k points | layers mean / max | TLDI bytes (8 per pixel-layer) "
            "| frame peak bytes | frame: separated (d = 2.2) TLDI ms / k-d ms | frame: colliding (d = 1.0) TLDI ms / k-d ms |\n"
@@ -398,7 +486,7 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
         Splat_cloud b = a;
         b.transform = pose.transform();
         std::vector<double> t, k;
-        for (int r = 0; r < 3; ++r) {
+        for (int r = 0; r < 5; ++r) {
           const Collision_result result = collide(a, b, camera, collision);
           t.push_back(result.build_ms + result.query_ms);
           peak = std::max(peak, result.peak_bytes);
@@ -406,8 +494,8 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
         }
         std::sort(t.begin(), t.end());
         std::sort(k.begin(), k.end());
-        frame_ms[f] = t[1];
-        kd_ms[f] = k.empty() ? 0 : k[1];
+        frame_ms[f] = t[2];
+        kd_ms[f] = k.empty() ? 0 : k[2];
       }
       out << "| " << n << " | " << fixed(build) << " | " << fixed(100000.0 * build / double(n), 2) << " | "
           << fixed(ls.mean, 2) << " / " << ls.max << " | " << tldi.memory_bytes() << " | " << peak << " | "
@@ -420,55 +508,75 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
     out << '\n';
   }
 
-  // Table 3 and the noise study on a reduced pose grid (ground truth computed once per pose).
-  std::vector<char> truth(reduced_poses.size());
-  for (std::size_t c = 0; c < reduced_poses.size(); ++c) truth[c] = ground_truth(first, reduced_poses[c]);
-  auto error_rate = [&](const Splat_cloud& a, const Splat_cloud& b0, const Camera& cam) {
-    std::size_t wrong = 0;
+  // Table 3 and the noise study on a reduced pose grid (ground truth computed once per pose, cached).
+  if (!wants(options, "table3") && !wants(options, "noise")) {
+    if (options.callback) options.callback(1.0);
+    return;
+  }
+  const std::vector<char> truth = cached_ground_truth(
+      first, reduced_poses,
+      options.output_directory + "/collision_truth_" + first.name + "_" + std::to_string(first.cloud.points.size()) +
+          "_" + std::to_string(options.distances) + "x" + std::to_string(options.reduced_steps) + ".txt",
+      {});
+  // Error % of the paper's surface test and of the solid mode over the reduced grid.
+  auto error_rates = [&](const Splat_cloud& a, const Splat_cloud& b0, const Camera& cam) {
+    std::size_t wrong = 0, wrong_solid = 0;
     for (std::size_t c = 0; c < reduced_poses.size(); ++c) {
       Splat_cloud b = b0;
       b.transform = reduced_poses[c].transform();
-      Collision_options o = collision;
-      o.compression_factor = rhos[main_rho];
-      wrong += collide(a, b, cam, o).collides != bool(truth[c]);
+      const std::vector<Collision_result> results =
+          internal::collide_for_each_variant(a, b, cam, {{rhos[main_rho], false}, {rhos[main_rho], true}}, collision);
+      wrong += results[0].collides != bool(truth[c]);
+      wrong_solid += results[1].collides != bool(truth[c]);
     }
-    return 100.0 * double(wrong) / double(reduced_poses.size());
+    return std::make_pair(100.0 * double(wrong) / double(reduced_poses.size()),
+                          100.0 * double(wrong_solid) / double(reduced_poses.size()));
   };
-  out << "### Table 3: " << first.name << ", full TLDI build ms (layers mean / max), error % over "
-      << reduced_poses.size() << " cases\n\n| resolution |";
-  for (double scale : options.table3_splat_scales) out << " splat scale " << scale << " |";
-  out << "\n|---|";
-  for (std::size_t k = 0; k < options.table3_splat_scales.size(); ++k) out << "---|";
-  out << '\n';
-  for (int resolution : options.table3_resolutions) {
-    out << "| " << resolution << "^2 |";
-    for (double scale : options.table3_splat_scales) {
-      Splat_cloud scaled = first.cloud;
-      for (double& r : scaled.radii) r *= scale;
-      Tldi tldi;
-      const double build = median_build_ms(scaled, benchmark_camera(resolution), &tldi);
-      const Layer_statistics ls = layer_statistics(tldi);
-      out << ' ' << fixed(build) << " (" << fixed(ls.mean, 2) << " / " << ls.max << "), "
-          << fixed(error_rate(scaled, scaled, benchmark_camera(resolution)), 2) << " % |";
-    }
+  if (wants(options, "table3")) {
+    out << "### Table 3: " << first.name << ", full TLDI build ms (layers mean / max), error % surfaces / solid over "
+        << reduced_poses.size() << " cases\n\n| resolution |";
+    for (double scale : options.table3_splat_scales) out << " splat scale " << scale << " |";
+    out << "\n|---|";
+    for (std::size_t k = 0; k < options.table3_splat_scales.size(); ++k) out << "---|";
     out << '\n';
-    out.flush();
-  }
-  double mean_radius = 0;
-  for (double r : first.cloud.radii) mean_radius += r;
-  mean_radius /= double(first.cloud.radii.size());
-  out << "\n### Noise (Fig. 13): " << first.name << ", Gaussian noise sigma = n x mean radius (" << mean_radius
-      << ") on both copies, radii kept, error % over " << reduced_poses.size() << " cases\n\n| n | error % |\n|---|---|\n";
-  for (double n : options.noise_levels) {
-    std::mt19937_64 random(options.seed + 13);
-    std::normal_distribution<double> noise(0.0, n * mean_radius);
-    Splat_cloud a = first.cloud, b = first.cloud;
-    if (n > 0) {
-      for (Vector3& p : a.points) p += Vector3(noise(random), noise(random), noise(random));
-      for (Vector3& p : b.points) p += Vector3(noise(random), noise(random), noise(random));
+    for (int resolution : options.table3_resolutions) {
+      out << "| " << resolution << "^2 |";
+      for (double scale : options.table3_splat_scales) {
+        Splat_cloud scaled = first.cloud;
+        for (double& r : scaled.radii) r *= scale;
+        Tldi tldi;
+        const double build = median_build_ms(scaled, benchmark_camera(resolution), &tldi);
+        const Layer_statistics ls = layer_statistics(tldi);
+        const auto errors = error_rates(scaled, scaled, benchmark_camera(resolution));
+        out << ' ' << fixed(build) << " (" << fixed(ls.mean, 2) << " / " << ls.max << "), " << fixed(errors.first, 2)
+            << " / " << fixed(errors.second, 2) << " % |";
+      }
+      out << '\n';
+      out.flush();
     }
-    out << "| " << n << " | " << fixed(error_rate(a, b, camera), 2) << " |\n";
-    out.flush();
+  }
+  if (wants(options, "noise")) {
+    double mean_radius = 0;
+    for (double r : first.cloud.radii) mean_radius += r;
+    mean_radius /= double(first.cloud.radii.size());
+    out << "\n### Noise (Fig. 13): " << first.name << ", Gaussian noise sigma = n x mean radius (" << mean_radius
+        << ") on both copies, radii kept, error % over " << reduced_poses.size()
+        << " cases\n\n| n | error % surfaces | error % solid |\n|---|---|---|\n";
+    std::ofstream csv(options.output_directory + "/collision_noise.csv");
+    csv << "noise_over_mean_radius,error_percent,solid_error_percent\n";
+    for (double n : options.noise_levels) {
+      std::mt19937_64 random(options.seed + 13);
+      std::normal_distribution<double> noise(0.0, n * mean_radius);
+      Splat_cloud a = first.cloud, b = first.cloud;
+      if (n > 0) {
+        for (Vector3& p : a.points) p += Vector3(noise(random), noise(random), noise(random));
+        for (Vector3& p : b.points) p += Vector3(noise(random), noise(random), noise(random));
+      }
+      const auto errors = error_rates(a, b, camera);
+      out << "| " << n << " | " << fixed(errors.first, 2) << " | " << fixed(errors.second, 2) << " |\n";
+      csv << n << ',' << errors.first << ',' << errors.second << '\n';
+      out.flush();
+    }
   }
   out << '\n';
   if (options.callback) options.callback(1.0);

@@ -1,4 +1,4 @@
-#include "layer_peeling.h"
+#include "tldi_workspace.h"
 
 #include <pmorph/collision/tldi.h>
 #include <pmorph/internal/parallel.h>
@@ -37,59 +37,92 @@ void estimate_radii(Splat_cloud& cloud, unsigned int k, double scale, double spl
     for (double& r : cloud.radii) r *= splat_scale;
 }
 
-Tldi build_tldi(const Splat_cloud& cloud, const Camera& camera, std::size_t max_layers, bool parallel) {
+Tldi_workspace::Tldi_workspace() : impl_(std::make_unique<internal::Tldi_workspace_impl>()) {}
+Tldi_workspace::~Tldi_workspace() = default;
+Tldi_workspace::Tldi_workspace(Tldi_workspace&&) noexcept = default;
+Tldi_workspace& Tldi_workspace::operator=(Tldi_workspace&&) noexcept = default;
+std::size_t Tldi_workspace::memory_bytes() const { return impl_->memory_bytes(); }
+
+Tldi build_tldi(const Splat_cloud& cloud, const Camera& camera, std::size_t max_layers, bool parallel,
+                Tldi_workspace* workspace) {
+  static_assert(Tldi::tile_size == internal::splat_tile_size, "a Tldi stores the rasterizer's tiles");
   const Camera_view view(camera);
   cloud.validate("build_tldi");
+  Tldi_workspace local_workspace;
+  internal::Tldi_workspace_impl& ws = (workspace ? *workspace : local_workspace).impl();
   internal::Splat_source source;
   source.points = &cloud.points;
   source.radii = cloud.radii.empty() ? nullptr : &cloud.radii;
   source.radius = cloud.radius;
   source.transform = cloud.transform.data();
-  const internal::Fragment_buffer fragments = internal::rasterize_splats(view, {source}, parallel);
+  internal::Splat_tiles& tiles = ws.a;
+  tiles.project(view, {source}, parallel);
+  tiles.bin(nullptr, parallel);
 
-  // Rows are peeled in parallel into their own buffers, then concatenated in row order (deterministic).
-  const int w = camera.width, h = camera.height;
-  std::vector<std::vector<Tldi_layer>> rows(h);
-  std::vector<std::vector<std::uint32_t>> counts(h);
-  auto peel_rows = [&](std::size_t b, std::size_t e) {
-    for (std::size_t j = b; j < e; ++j) {
-      counts[j].assign(w, 0);
-      for (int i = 0; i < w; ++i) {
-        const std::size_t p = j * w + i;
-        internal::Layer_peeler peeler(fragments.begin(p), fragments.end(p));
-        internal::Peeled_layer layer;
-        std::uint32_t n = 0;
-        while (n < max_layers && peeler.next(layer)) {
-          rows[j].push_back(Tldi_layer{float(0.5 * (layer.near_depth + layer.far_depth)),
-                                       float(0.5 * (layer.far_depth - layer.near_depth))});
-          ++n;
+  // Tiles are peeled in parallel into their own buffers (each writes only its slots), then concatenated
+  // in tile order: deterministic.
+  const std::size_t tile_count = tiles.tile_count();
+  ws.tile_layers.resize(tile_count);
+  ws.tile_counts.resize(tile_count);
+  auto peel_tiles = [&](std::size_t b, std::size_t e) {
+    internal::Tile_scratch& scratch = ws.local();
+    for (std::size_t t = b; t < e; ++t) {
+      std::vector<Tldi_layer>& layers = ws.tile_layers[t];
+      layers.clear();
+      ws.tile_counts[t].clear();
+      if (!tiles.tile_touches(t)) continue;
+      internal::Tile_fragments& fragments = scratch.a;
+      tiles.fragments(t, fragments);
+      std::vector<std::uint32_t>& counts = ws.tile_counts[t];
+      counts.assign(Tldi::tile_pixels, 0);
+      for (int j = fragments.y0; j < fragments.y1; ++j)
+        for (int i = fragments.x0; i < fragments.x1; ++i) {
+          internal::Layer_peeler peeler(fragments.begin(i, j), fragments.end(i, j));
+          internal::Peeled_layer layer;
+          std::uint32_t n = 0;
+          while (n < max_layers && peeler.next(layer)) {
+            layers.push_back(Tldi_layer{float(0.5 * (layer.near_depth + layer.far_depth)),
+                                        float(0.5 * (layer.far_depth - layer.near_depth))});
+            ++n;
+          }
+          counts[std::size_t(j - fragments.y0) * Tldi::tile_size + std::size_t(i - fragments.x0)] = n;
         }
-        counts[j][i] = n;
-      }
+      if (layers.empty()) counts.clear();
     }
   };
   if (parallel)
-    internal::chunked_for<CGAL::Parallel_if_available_tag>(h, peel_rows, {}, 4);
+    internal::chunked_for<CGAL::Parallel_if_available_tag>(tile_count, peel_tiles, {}, 1);
   else
-    internal::chunked_for<CGAL::Sequential_tag>(h, peel_rows, {}, 4);
+    internal::chunked_for<CGAL::Sequential_tag>(tile_count, peel_tiles, {}, 1);
 
   Tldi tldi;
   tldi.camera_ = camera;
-  tldi.points_drawn_ = fragments.points_drawn;
-  tldi.offsets_.resize(std::size_t(w) * h + 1, 0);
-  std::size_t total = 0;
-  for (int j = 0; j < h; ++j) total += rows[j].size();
+  tldi.points_drawn_ = tiles.points_drawn();
+  tldi.tiles_x_ = std::size_t(tiles.tiles_x());
+  tldi.tile_slot_.assign(tile_count, Tldi::no_tile);
+  std::size_t total = 0, stored = 0;
+  for (std::size_t t = 0; t < tile_count; ++t) {
+    total += ws.tile_layers[t].size();
+    stored += !ws.tile_counts[t].empty();
+  }
   if (total > std::size_t(UINT32_MAX)) throw Parameter_error("build_tldi: more than 2^32 layers");
   tldi.layers_.reserve(total);
-  for (int j = 0; j < h; ++j) {
-    for (int i = 0; i < w; ++i) {
-      const std::size_t p = std::size_t(j) * w + i;
-      tldi.offsets_[p + 1] = tldi.offsets_[p] + counts[j][i];
-      tldi.max_layers_ = std::max<std::size_t>(tldi.max_layers_, counts[j][i]);
+  tldi.offsets_.reserve(stored * (Tldi::tile_pixels + 1));
+  for (std::size_t t = 0; t < tile_count; ++t) {
+    const std::vector<std::uint32_t>& counts = ws.tile_counts[t];
+    if (counts.empty()) continue;
+    tldi.tile_slot_[t] = std::uint32_t(tldi.offsets_.size() / (Tldi::tile_pixels + 1));
+    std::uint32_t offset = std::uint32_t(tldi.layers_.size());
+    for (std::uint32_t n : counts) {
+      tldi.offsets_.push_back(offset);
+      offset += n;
+      tldi.max_layers_ = std::max<std::size_t>(tldi.max_layers_, n);
+      tldi.covered_pixels_ += n > 0;
     }
-    tldi.layers_.insert(tldi.layers_.end(), rows[j].begin(), rows[j].end());
+    tldi.offsets_.push_back(offset);
+    tldi.layers_.insert(tldi.layers_.end(), ws.tile_layers[t].begin(), ws.tile_layers[t].end());
   }
-  tldi.peak_build_bytes_ = fragments.memory_bytes() + 2 * tldi.memory_bytes();
+  tldi.peak_build_bytes_ = ws.memory_bytes() + tldi.memory_bytes();
   return tldi;
 }
 

@@ -50,17 +50,6 @@ Camera_view::Camera_view(const Camera& camera) : camera_(camera) {
   half_width_ = half_height_ * aspect;
 }
 
-void Camera_view::to_pixel(const Vector3& v, double& px, double& py) const {
-  const double s = camera_.projection == Camera::Projection::perspective ? 1.0 / v.z() : 1.0;
-  px = (v.x() * s / half_width_ * 0.5 + 0.5) * camera_.width;
-  py = (0.5 - v.y() * s / half_height_ * 0.5) * camera_.height;
-}
-
-double Camera_view::pixels_per_unit(double z) const {
-  const double s = camera_.projection == Camera::Projection::perspective ? 1.0 / z : 1.0;
-  return s * camera_.height / (2.0 * half_height_);
-}
-
 double Camera_view::ray_length_factor(int i, int j) const {
   if (camera_.projection == Camera::Projection::orthographic) return 1.0;
   const double x = ((i + 0.5) / camera_.width * 2.0 - 1.0) * half_width_;

@@ -47,58 +47,68 @@ Image render_points(const std::vector<Render_cloud>& clouds, const Camera& camer
     sources.push_back(src);
     base.push_back(base.back() + n);
   }
-  const internal::Fragment_buffer fragments = internal::rasterize_splats(view, sources, options.parallel);
+  internal::Splat_tiles tiles;
+  tiles.project(view, sources, options.parallel);
+  tiles.bin(nullptr, options.parallel);
 
   // A headlight slightly above and to the left of the eye, so flat faces facing the camera are not all equal.
   const Vector3 light = (-view.forward() + 0.35 * view.up() - 0.25 * view.right()).normalized();
   Image image(camera.width, camera.height, options.background);
-  auto shade_pixels = [&](std::size_t b, std::size_t e) {
-    for (std::size_t p = b; p < e; ++p) {
-      const internal::Splat_fragment* first = fragments.begin(p);
-      const internal::Splat_fragment* last = fragments.end(p);
-      if (first == last) continue;
-      const float front_far = first->far_depth;
-      double sum_w = 0, red = 0, green = 0, blue = 0;
-      for (const internal::Splat_fragment* f = first; f != last && f->near_depth <= front_far; ++f) {
-        const std::size_t c = std::size_t(std::upper_bound(base.begin(), base.end(), f->point) - base.begin()) - 1;
-        const std::size_t i = f->point - base[c];
-        const Render_cloud& rc = clouds[c];
-        Rgb colour = rc.point_colours.empty() ? rc.colour : rc.point_colours[i];
-        if (!rc.highlighted.empty() && rc.highlighted[i]) colour = options.highlight;
-        double shade;
-        if (rc.cloud->has_normals()) {
-          const Vector3& n = rc.cloud->normals[i];
-          const double len = n.norm();
-          shade = len > 0 ? std::abs(n.dot(light)) / len : 1.0;
-        } else {  // depth cue: nearer is brighter
-          const double t = (0.5 * (f->near_depth + f->far_depth) - camera.near_plane) /
-                           (camera.far_plane - camera.near_plane);
-          shade = 1.0 - 0.7 * std::clamp(t, 0.0, 1.0);
-        }
-        shade = options.ambient + (1 - options.ambient) * shade;
-        const double w = f->weight;
-        sum_w += w;
-        red += w * shade * colour.r;
-        green += w * shade * colour.g;
-        blue += w * shade * colour.b;
+  auto shade_pixel = [&](const internal::Tile_fragments& fragments, int i, int j) {
+    const std::size_t p = std::size_t(j) * camera.width + i;
+    const internal::Splat_fragment* first = fragments.begin(i, j);
+    const internal::Splat_fragment* last = fragments.end(i, j);
+    if (first == last) return;
+    const float front_far = first->far_depth;
+    double sum_w = 0, red = 0, green = 0, blue = 0;
+    for (const internal::Splat_fragment* f = first; f != last && f->near_depth <= front_far; ++f) {
+      const std::size_t c = std::size_t(std::upper_bound(base.begin(), base.end(), f->point) - base.begin()) - 1;
+      const std::size_t k = f->point - base[c];
+      const Render_cloud& rc = clouds[c];
+      Rgb colour = rc.point_colours.empty() ? rc.colour : rc.point_colours[k];
+      if (!rc.highlighted.empty() && rc.highlighted[k]) colour = options.highlight;
+      double shade;
+      if (rc.cloud->has_normals()) {
+        const Vector3& n = rc.cloud->normals[k];
+        const double len = n.norm();
+        shade = len > 0 ? std::abs(n.dot(light)) / len : 1.0;
+      } else {  // depth cue: nearer is brighter
+        const double t = (0.5 * (f->near_depth + f->far_depth) - camera.near_plane) /
+                         (camera.far_plane - camera.near_plane);
+        shade = 1.0 - 0.7 * std::clamp(t, 0.0, 1.0);
       }
-      if (!(sum_w > 0)) continue;
-      double r = red / sum_w, g = green / sum_w, bl = blue / sum_w;
-      if (!options.highlight_pixels.empty() && options.highlight_pixels[p]) {
-        const double luminance = (0.3 * r + 0.59 * g + 0.11 * bl) / 255.0;
-        r = options.highlight.r * (0.4 + 0.6 * luminance);
-        g = options.highlight.g * (0.4 + 0.6 * luminance);
-        bl = options.highlight.b * (0.4 + 0.6 * luminance);
-      }
-      image.pixels[p] = Rgb{std::uint8_t(std::lround(std::clamp(r, 0.0, 255.0))),
-                            std::uint8_t(std::lround(std::clamp(g, 0.0, 255.0))),
-                            std::uint8_t(std::lround(std::clamp(bl, 0.0, 255.0)))};
+      shade = options.ambient + (1 - options.ambient) * shade;
+      const double w = f->weight;
+      sum_w += w;
+      red += w * shade * colour.r;
+      green += w * shade * colour.g;
+      blue += w * shade * colour.b;
+    }
+    if (!(sum_w > 0)) return;
+    double r = red / sum_w, g = green / sum_w, bl = blue / sum_w;
+    if (!options.highlight_pixels.empty() && options.highlight_pixels[p]) {
+      const double luminance = (0.3 * r + 0.59 * g + 0.11 * bl) / 255.0;
+      r = options.highlight.r * (0.4 + 0.6 * luminance);
+      g = options.highlight.g * (0.4 + 0.6 * luminance);
+      bl = options.highlight.b * (0.4 + 0.6 * luminance);
+    }
+    image.pixels[p] = Rgb{std::uint8_t(std::lround(std::clamp(r, 0.0, 255.0))),
+                          std::uint8_t(std::lround(std::clamp(g, 0.0, 255.0))),
+                          std::uint8_t(std::lround(std::clamp(bl, 0.0, 255.0)))};
+  };
+  auto shade_tiles = [&](std::size_t b, std::size_t e) {
+    internal::Tile_fragments fragments;
+    for (std::size_t t = b; t < e; ++t) {
+      if (!tiles.tile_touches(t)) continue;
+      tiles.fragments(t, fragments);
+      for (int j = fragments.y0; j < fragments.y1; ++j)
+        for (int i = fragments.x0; i < fragments.x1; ++i) shade_pixel(fragments, i, j);
     }
   };
   if (options.parallel)
-    internal::chunked_for<CGAL::Parallel_if_available_tag>(pixels, shade_pixels, {}, 4096);
+    internal::chunked_for<CGAL::Parallel_if_available_tag>(tiles.tile_count(), shade_tiles, {}, 4);
   else
-    internal::chunked_for<CGAL::Sequential_tag>(pixels, shade_pixels, {}, 4096);
+    internal::chunked_for<CGAL::Sequential_tag>(tiles.tile_count(), shade_tiles, {}, 4);
   return image;
 }
 

@@ -4,24 +4,21 @@
 #include <pmorph/internal/parallel.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <memory>
 
 namespace pmorph::internal {
 
 namespace {
 
-struct Footprint {
-  int i0 = 0, i1 = -1, j0 = 0, j1 = -1;  // inclusive pixel range
-  float cx = 0, cy = 0, radius_px = 0;
-  float near_depth = 0, far_depth = 0;
-  bool centre_only = false;  // no pixel centre inside the disc: the pixel holding the centre
+/// Stage 1 of a footprint, what every point needs: view position, depth cull, projected disc and the pixel
+/// range whose centres it may cover (clamped to the image). False when culled.
+struct Screen_disc {
+  Vector3 v;
+  int i0, i1, j0, j1;
 };
-
-/// The screen footprint of one point; false when culled.
-bool footprint(const Camera_view& view, const Vector3& world, double radius, Footprint& f) {
-  const Vector3 v = view.to_view(world);
+bool screen_disc(const Camera_view& view, const Vector3& world, double radius, Splat_footprint& f, Screen_disc& d) {
+  d.v = view.to_view(world);
+  const Vector3& v = d.v;
   if (!view.in_depth_range(v.z()) || !std::isfinite(radius) || radius < 0) return false;
   const int w = view.camera().width, h = view.camera().height;
   double cx, cy;
@@ -34,175 +31,246 @@ bool footprint(const Camera_view& view, const Vector3& world, double radius, Foo
   if (!std::isfinite(f.cx) || !std::isfinite(f.cy)) return false;
   if (f.cx + f.radius_px < 0 || f.cy + f.radius_px < 0 || f.cx - f.radius_px > w || f.cy - f.radius_px > h)
     return false;
-  f.i0 = std::max(0, int(std::ceil(f.cx - f.radius_px - 0.5)));
-  f.i1 = std::min(w - 1, int(std::floor(f.cx + f.radius_px - 0.5)));
-  f.j0 = std::max(0, int(std::ceil(f.cy - f.radius_px - 0.5)));
-  f.j1 = std::min(h - 1, int(std::floor(f.cy + f.radius_px - 0.5)));
-  f.near_depth = float(v.z() - radius);
-  f.far_depth = float(v.z() + radius);
-  // Does the disc hold any pixel centre? If not, the splat keeps the pixel its centre falls in.
-  bool any = false;
-  const double r2 = double(f.radius_px) * f.radius_px;
-  for (int j = f.j0; j <= f.j1 && !any; ++j)
-    for (int i = f.i0; i <= f.i1 && !any; ++i) {
-      const double dx = i + 0.5 - f.cx, dy = j + 0.5 - f.cy;
-      any = dx * dx + dy * dy <= r2;
-    }
-  if (!any) {
-    const int i = int(std::floor(f.cx)), j = int(std::floor(f.cy));
-    if (i < 0 || j < 0 || i >= w || j >= h) return false;
-    f.i0 = f.i1 = i;
-    f.j0 = f.j1 = j;
-    f.centre_only = true;
-  }
+  d.i0 = std::max(0, int(std::ceil(f.cx - f.radius_px - 0.5)));
+  d.i1 = std::min(w - 1, int(std::floor(f.cx + f.radius_px - 0.5)));
+  d.j0 = std::max(0, int(std::ceil(f.cy - f.radius_px - 0.5)));
+  d.j1 = std::min(h - 1, int(std::floor(f.cy + f.radius_px - 0.5)));
   return true;
 }
 
-template <typename Emit>
-void for_each_covered_pixel(const Footprint& f, int width, Emit&& emit) {
+/// True when the centre lies in the image: then the point is drawn whatever its disc covers, and the range
+/// of screen_disc holds every pixel it can touch (the disc's radius is at least 0.5, so the range holds the
+/// pixel of the centre: the one a disc covering no pixel centre keeps).
+bool centre_in_image(const Splat_footprint& f, int w, int h) { return f.cx >= 0 && f.cy >= 0 && f.cx < w && f.cy < h; }
+
+/// Stage 2: depth interval and the exact pixel range. False when culled (a disc covering no pixel centre
+/// whose centre lies outside the image).
+bool finish_footprint(const Camera_view& view, double radius, const Screen_disc& d, Splat_footprint& f) {
+  const int w = view.camera().width, h = view.camera().height;
+  int i0 = d.i0, i1 = d.i1, j0 = d.j0, j1 = d.j1;
+  f.near_depth = float(d.v.z() - radius);
+  f.far_depth = float(d.v.z() + radius);
+  // Does the disc hold any pixel centre? If not, the splat keeps the pixel its centre falls in. A disc
+  // centred in the image and wider than half the pixel diagonal (0.7071) always does: no need to look.
+  bool any = f.radius_px > 0.7072f && centre_in_image(f, w, h);
   const double r2 = double(f.radius_px) * f.radius_px;
-  for (int j = f.j0; j <= f.j1; ++j)
-    for (int i = f.i0; i <= f.i1; ++i) {
+  for (int j = j0; j <= j1 && !any; ++j)
+    for (int i = i0; i <= i1 && !any; ++i) {
+      const double dx = i + 0.5 - f.cx, dy = j + 0.5 - f.cy;
+      any = dx * dx + dy * dy <= r2;
+    }
+  f.centre_only = !any;
+  if (!any) {
+    const int i = int(std::floor(f.cx)), j = int(std::floor(f.cy));
+    if (i < 0 || j < 0 || i >= w || j >= h) return false;
+    i0 = i1 = i;
+    j0 = j1 = j;
+  }
+  f.i0 = std::int16_t(i0);
+  f.i1 = std::int16_t(i1);
+  f.j0 = std::int16_t(j0);
+  f.j1 = std::int16_t(j1);
+  return true;
+}
+
+/// The screen footprint of one point; false when culled.
+bool footprint(const Camera_view& view, const Vector3& world, double radius, Splat_footprint& f) {
+  Screen_disc d;
+  return screen_disc(view, world, radius, f, d) && finish_footprint(view, radius, d, f);
+}
+
+Vector3 transformed(const Splat_source& src, std::size_t i) {
+  const Vector3& p = (*src.points)[i];
+  if (!src.transform) return p;
+  const double* m = src.transform;
+  return Vector3(m[0] * p.x() + m[1] * p.y() + m[2] * p.z() + m[3], m[4] * p.x() + m[5] * p.y() + m[6] * p.z() + m[7],
+                 m[8] * p.x() + m[9] * p.y() + m[10] * p.z() + m[11]);
+}
+
+/// The covered pixels of a footprint inside [x0, x1) x [y0, y1), with their blending weights.
+template <typename Emit>
+void for_each_covered_pixel(const Splat_footprint& f, int x0, int y0, int x1, int y1, Emit&& emit) {
+  const double r2 = double(f.radius_px) * f.radius_px;
+  const int i0 = std::max<int>(f.i0, x0), i1 = std::min<int>(f.i1, x1 - 1);
+  const int j0 = std::max<int>(f.j0, y0), j1 = std::min<int>(f.j1, y1 - 1);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
       const double dx = i + 0.5 - f.cx, dy = j + 0.5 - f.cy;
       const double d2 = dx * dx + dy * dy;
       if (f.centre_only)
-        emit(std::size_t(j) * width + i, float(std::exp(-std::min(d2 / r2, 4.0))));
+        emit(i, j, float(std::exp(-std::min(d2 / r2, 4.0))));
       else if (d2 <= r2)
-        emit(std::size_t(j) * width + i, float(std::exp(-d2 / r2)));
+        emit(i, j, float(std::exp(-d2 / r2)));
     }
+}
+
+template <typename Body>
+void loop(bool parallel, std::size_t n, std::size_t chunk, Body&& body) {
+  if (parallel)
+    chunked_for<CGAL::Parallel_if_available_tag>(n, body, {}, chunk);
+  else
+    chunked_for<CGAL::Sequential_tag>(n, body, {}, chunk);
 }
 
 }  // namespace
 
-Fragment_buffer rasterize_splats(const Camera_view& view, const std::vector<Splat_source>& sources, bool parallel) {
-  const int w = view.camera().width, h = view.camera().height;
-  std::vector<std::size_t> base(sources.size() + 1, 0);
+void Splat_tiles::project(const Camera_view& view, const std::vector<Splat_source>& sources, bool parallel) {
+  view_ = view;
+  sources_ = sources;
+  width_ = view.camera().width;
+  height_ = view.camera().height;
+  tiles_x_ = (width_ + splat_tile_size - 1) / splat_tile_size;
+  tiles_y_ = (height_ + splat_tile_size - 1) / splat_tile_size;
+  const std::size_t tiles = std::size_t(tiles_x_) * tiles_y_;
+  base_.assign(sources.size() + 1, 0);
   for (std::size_t s = 0; s < sources.size(); ++s) {
     const Splat_source& src = sources[s];
     if (src.radii && src.radii->size() != src.points->size())
       throw Parameter_error("radii: expected one radius per point (" + std::to_string(src.points->size()) +
                             "), got " + std::to_string(src.radii->size()));
-    base[s + 1] = base[s] + src.points->size();
+    base_[s + 1] = base_[s] + src.points->size();
   }
-  if (base.back() > std::size_t(UINT32_MAX)) throw Parameter_error("points: more than 2^32 points in one image");
-  const std::size_t total = base.back();
+  if (base_.back() > std::size_t(UINT32_MAX)) throw Parameter_error("points: more than 2^32 points in one image");
+  const std::size_t total = base_.back();
 
-  auto loop = [&](std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
-    if (parallel)
-      chunked_for<CGAL::Parallel_if_available_tag>(n, body, {}, 2048);
-    else
-      chunked_for<CGAL::Sequential_tag>(n, body, {}, 2048);
-  };
+  // Fixed chunks of points (their number depends on N only, never on the schedule): at most 32, so that
+  // the per-chunk tile counters stay small next to the points.
+  chunk_ = std::max<std::size_t>(16384, (total + 31) / 32);
+  chunks_ = (total + chunk_ - 1) / chunk_;
+  ranges_.resize(total);
+  if (footprint_capacity_ < total) {  // not value-initialized: pass 2 writes the footprints it bins
+    footprints_.reset(new Splat_footprint[total]);
+    footprint_capacity_ = total;
+  }
+  chunk_counts_.assign(chunks_ * tiles, 0);
+  chunk_drawn_.assign(chunks_, 0);
+  // Pass 1, every point: cull, project, and the tiles its disc may touch (stage 1 of the footprint only;
+  // stage 2 runs in pass 2 for the points of the tiles asked for).
+  loop(parallel, total, chunk_, [&](std::size_t b, std::size_t e) {
+    const std::size_t c = b / chunk_;
+    std::uint32_t* counts = chunk_counts_.data() + c * tiles;
+    std::uint32_t drawn = 0;
+    std::size_t s = std::size_t(std::upper_bound(base_.begin(), base_.end(), b) - base_.begin()) - 1;
+    for (std::size_t g = b; g < e; ++g) {
+      while (g >= base_[s + 1]) ++s;
+      const Splat_source& src = sources[s];
+      const std::size_t i = g - base_[s];
+      const double r = src.radii ? (*src.radii)[i] : src.radius;
+      Splat_footprint f;
+      Screen_disc d;
+      Tile_range& range = ranges_[g];
+      range = Tile_range{0, -1, 0, -1};
+      if (!screen_disc(view, transformed(src, i), r, f, d)) continue;
+      if (!centre_in_image(f, width_, height_)) {  // rare (image border): decide the cull exactly now
+        if (!finish_footprint(view, r, d, f)) continue;
+        d.i0 = f.i0, d.i1 = f.i1, d.j0 = f.j0, d.j1 = f.j1;
+      }
+      ++drawn;
+      range = Tile_range{std::int16_t(d.i0 / splat_tile_size), std::int16_t(d.i1 / splat_tile_size),
+                         std::int16_t(d.j0 / splat_tile_size), std::int16_t(d.j1 / splat_tile_size)};
+      for (int ty = range.ty0; ty <= range.ty1; ++ty)
+        for (int tx = range.tx0; tx <= range.tx1; ++tx) ++counts[std::size_t(ty) * tiles_x_ + tx];
+    }
+    chunk_drawn_[c] = drawn;
+  });
+  points_drawn_ = 0;
+  for (std::uint32_t d : chunk_drawn_) points_drawn_ += d;
+  tile_touches_.assign(tiles, 0);
+  for (std::size_t c = 0; c < chunks_; ++c)
+    for (std::size_t t = 0; t < tiles; ++t) tile_touches_[t] += chunk_counts_[c * tiles + t];
+}
 
-  // Pass 1: every point's footprint (transform, cull, project) once, and the rectangle they cover.
-  std::vector<Footprint> footprints(total);
-  std::vector<char> visible(total, 0);
-  std::atomic<int> x0{w}, y0{h}, x1{0}, y1{0};
-  std::atomic<std::size_t> drawn{0};
-  auto lower = [](std::atomic<int>& a, int v) {
-    for (int cur = a.load(); v < cur && !a.compare_exchange_weak(cur, v);) {
+void Splat_tiles::bin(const std::vector<char>* active, bool parallel) {
+  const std::size_t tiles = tile_touches_.size();
+  // Prefix sums tile-major, chunk-minor: a tile's points end up in index order. The per-chunk counters
+  // become the chunks' write cursors (zero for inactive tiles: nothing is written there).
+  tile_begin_.assign(tiles + 1, 0);
+  chunk_active_.assign(chunks_, 0);  // chunks with a point in an active tile (the others are skipped)
+  std::uint64_t running = 0;
+  for (std::size_t t = 0; t < tiles; ++t) {
+    tile_begin_[t] = running;
+    const bool on = tile_touches_[t] > 0 && (!active || (*active)[t]);
+    for (std::size_t c = 0; c < chunks_; ++c) {
+      std::uint32_t& count = chunk_counts_[c * tiles + t];
+      const std::uint32_t n = on ? count : 0;
+      chunk_active_[c] |= n > 0;
+      count = std::uint32_t(running - tile_begin_[t]);  // cursor, relative to the tile's first entry
+      running += n;
     }
-  };
-  auto raise = [](std::atomic<int>& a, int v) {
-    for (int cur = a.load(); v > cur && !a.compare_exchange_weak(cur, v);) {
-    }
-  };
-  for (std::size_t s = 0; s < sources.size(); ++s) {
-    const Splat_source& src = sources[s];
-    loop(src.points->size(), [&](std::size_t b, std::size_t e) {
-      int bx0 = w, by0 = h, bx1 = 0, by1 = 0;
-      std::size_t local = 0;
-      for (std::size_t i = b; i < e; ++i) {
-        Vector3 p = (*src.points)[i];
-        if (src.transform) {
-          const double* m = src.transform;
-          p = Vector3(m[0] * p.x() + m[1] * p.y() + m[2] * p.z() + m[3], m[4] * p.x() + m[5] * p.y() + m[6] * p.z() + m[7],
-                      m[8] * p.x() + m[9] * p.y() + m[10] * p.z() + m[11]);
+    if (!on) tile_touches_[t] = 0;
+  }
+  tile_begin_[tiles] = running;
+  if (running > std::uint64_t(UINT32_MAX)) throw Parameter_error("points: more than 2^32 tile entries in one image");
+  entries_.resize(running);
+  // Pass 2: the full footprint of every point reaching an active tile, and its entries there.
+  loop(parallel, ranges_.size(), chunk_, [&](std::size_t b, std::size_t e) {
+    const std::size_t c = b / chunk_;
+    std::uint32_t* cursor = chunk_counts_.data() + c * tiles;
+    if (!chunk_active_[c]) return;  // none of its points reaches an active tile
+    std::size_t s = std::size_t(std::upper_bound(base_.begin(), base_.end(), b) - base_.begin()) - 1;
+    for (std::size_t g = b; g < e; ++g) {
+      const Tile_range& range = ranges_[g];
+      bool reaches = false;
+      for (int ty = range.ty0; ty <= range.ty1 && !reaches; ++ty)
+        for (int tx = range.tx0; tx <= range.tx1 && !reaches; ++tx)
+          reaches = tile_touches_[std::size_t(ty) * tiles_x_ + tx] != 0;
+      if (!reaches) continue;
+      while (g >= base_[s + 1]) ++s;
+      const Splat_source& src = sources_[s];
+      const std::size_t i = g - base_[s];
+      Splat_footprint& f = footprints_[g];
+      // The same computation as in pass 1, so it keeps the point (an empty range would only be a guard).
+      if (!footprint(view_, transformed(src, i), src.radii ? (*src.radii)[i] : src.radius, f)) f.i0 = 0, f.i1 = -1;
+      for (int ty = range.ty0; ty <= range.ty1; ++ty)
+        for (int tx = range.tx0; tx <= range.tx1; ++tx) {
+          const std::size_t t = std::size_t(ty) * tiles_x_ + tx;
+          if (tile_touches_[t]) entries_[tile_begin_[t] + cursor[t]++] = std::uint32_t(g);
         }
-        const double r = src.radii ? (*src.radii)[i] : src.radius;
-        Footprint& f = footprints[base[s] + i];
-        if (!footprint(view, p, r, f)) continue;
-        visible[base[s] + i] = 1;
-        ++local;
-        bx0 = std::min(bx0, f.i0);
-        by0 = std::min(by0, f.j0);
-        bx1 = std::max(bx1, f.i1 + 1);
-        by1 = std::max(by1, f.j1 + 1);
-      }
-      drawn += local;
-      if (local) {
-        lower(x0, bx0);
-        lower(y0, by0);
-        raise(x1, bx1);
-        raise(y1, by1);
-      }
+    }
+  });
+}
+
+void Splat_tiles::fragments(std::size_t t, Tile_fragments& out) const {
+  const int tx = int(t % std::size_t(tiles_x_)), ty = int(t / std::size_t(tiles_x_));
+  out.x0 = tx * splat_tile_size;
+  out.y0 = ty * splat_tile_size;
+  out.x1 = std::min(width_, out.x0 + splat_tile_size);
+  out.y1 = std::min(height_, out.y0 + splat_tile_size);
+  const std::size_t pixels = std::size_t(out.x1 - out.x0) * std::size_t(out.y1 - out.y0);
+  out.offsets.assign(pixels + 2, 0);
+  const std::uint32_t* first = entries_.data() + tile_begin_[t];
+  const std::uint32_t* last = entries_.data() + tile_begin_[t + 1];
+  // Count into offsets[slot + 2], prefix-sum, then fill through offsets[slot + 1] as cursors: afterwards
+  // offsets[slot] .. offsets[slot + 1] delimit the pixel's list.
+  for (const std::uint32_t* g = first; g != last; ++g)
+    for_each_covered_pixel(footprints_[*g], out.x0, out.y0, out.x1, out.y1,
+                           [&](int i, int j, float) { ++out.offsets[out.slot(i, j) + 2]; });
+  for (std::size_t q = 2; q < pixels + 2; ++q) out.offsets[q] += out.offsets[q - 1];
+  out.fragments.resize(out.offsets[pixels + 1]);
+  for (const std::uint32_t* g = first; g != last; ++g) {
+    const Splat_footprint& f = footprints_[*g];
+    for_each_covered_pixel(f, out.x0, out.y0, out.x1, out.y1, [&](int i, int j, float weight) {
+      out.fragments[out.offsets[out.slot(i, j) + 1]++] = Splat_fragment{f.near_depth, f.far_depth, weight, *g};
     });
   }
-
-  Fragment_buffer out;
-  out.width = w;
-  out.height = h;
-  out.points_drawn = drawn;
-  if (drawn == 0) {
-    out.offsets.assign(2, 0);
-    return out;
+  out.offsets.pop_back();
+  for (std::size_t q = 0; q < pixels; ++q) {
+    if (out.offsets[q + 1] - out.offsets[q] < 2) continue;
+    std::sort(out.fragments.begin() + out.offsets[q], out.fragments.begin() + out.offsets[q + 1],
+              [](const Splat_fragment& a, const Splat_fragment& c) {
+                if (a.near_depth != c.near_depth) return a.near_depth < c.near_depth;
+                if (a.far_depth != c.far_depth) return a.far_depth < c.far_depth;
+                return a.point < c.point;
+              });
   }
-  out.x0 = x0;
-  out.y0 = y0;
-  out.x1 = x1;
-  out.y1 = y1;
-  const std::size_t rw = std::size_t(out.x1 - out.x0), pixels = rw * std::size_t(out.y1 - out.y0);
-  auto slot = [&](std::size_t pixel) {  // image pixel -> rectangle slot (1-based, see Fragment_buffer)
-    return 1 + (pixel / w - out.y0) * rw + (pixel % w - out.x0);
-  };
+}
 
-  // Pass 2: count the fragments of every pixel of the rectangle.
-  std::unique_ptr<std::atomic<std::uint32_t>[]> counts(new std::atomic<std::uint32_t>[pixels + 1]);
-  loop(pixels + 1, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q) counts[q].store(0, std::memory_order_relaxed);
-  });
-  loop(total, [&](std::size_t b, std::size_t e) {
-    for (std::size_t g = b; g < e; ++g)
-      if (visible[g])
-        for_each_covered_pixel(footprints[g], w, [&](std::size_t pixel, float) {
-          counts[slot(pixel)].fetch_add(1, std::memory_order_relaxed);
-        });
-  });
-  out.offsets.resize(pixels + 2);
-  out.offsets[0] = out.offsets[1] = 0;
-  for (std::size_t q = 1; q <= pixels; ++q) out.offsets[q + 1] = out.offsets[q] + counts[q].load();
-  out.fragment_count = out.offsets[pixels + 1];
-  out.storage.reset(new Splat_fragment[out.fragment_count]);
-  out.fragments = out.storage.get();
-
-  // Pass 3: fill (the slot order inside a pixel depends on the schedule; the sort below removes that).
-  loop(pixels + 1, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q) counts[q].store(0, std::memory_order_relaxed);
-  });
-  loop(total, [&](std::size_t b, std::size_t e) {
-    for (std::size_t g = b; g < e; ++g) {
-      if (!visible[g]) continue;
-      const Footprint& f = footprints[g];
-      for_each_covered_pixel(f, w, [&](std::size_t pixel, float weight) {
-        const std::size_t q = slot(pixel);
-        const std::uint32_t k = counts[q].fetch_add(1, std::memory_order_relaxed);
-        out.fragments[out.offsets[q] + k] = Splat_fragment{f.near_depth, f.far_depth, weight, std::uint32_t(g)};
-      });
-    }
-  });
-
-  loop(pixels, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b + 1; q < e + 1; ++q) {
-      if (out.offsets[q + 1] - out.offsets[q] < 2) continue;
-      std::sort(out.fragments + out.offsets[q], out.fragments + out.offsets[q + 1],
-                [](const Splat_fragment& a, const Splat_fragment& c) {
-                  if (a.near_depth != c.near_depth) return a.near_depth < c.near_depth;
-                  if (a.far_depth != c.far_depth) return a.far_depth < c.far_depth;
-                  return a.point < c.point;
-                });
-    }
-  });
-  return out;
+std::size_t Splat_tiles::memory_bytes() const {
+  return footprint_capacity_ * sizeof(Splat_footprint) + ranges_.capacity() * sizeof(Tile_range) +
+         chunk_active_.capacity() +
+         (chunk_counts_.capacity() + chunk_drawn_.capacity() + tile_touches_.capacity() + entries_.capacity()) *
+             sizeof(std::uint32_t) +
+         tile_begin_.capacity() * sizeof(std::uint64_t);
 }
 
 }  // namespace pmorph::internal

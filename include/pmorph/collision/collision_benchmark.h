@@ -37,7 +37,8 @@ struct Collision_benchmark_options {
 /// Runs the benchmark and prints its tables (markdown) on `out`; writes per-distance CSV files
 /// (collision_accuracy_<model>.csv: distance, cases, collisions, FN, FP per rho for the paper's surface
 /// test and for the solid mode, TLDI and k-d tree ms), the plots collision_fig8_accuracy.png and
-/// collision_fig10_runtime.png, and collision_scaling.csv. The exact ground truth of each pose grid is
+/// collision_fig10_runtime.png, collision_misses_<model>.csv (every case either test gets wrong at the main
+/// rho, with B's transform), collision_scaling.csv and collision_noise.csv. The exact ground truth of each pose grid is
 /// cached in collision_truth_<model>_<points>_<distances>x<steps>.txt and reused by later runs. Ground truth: exact triangle-triangle intersection of the two meshes
 /// (AABB tree of A against every triangle of B) or containment of one in the other
 /// (Side_of_triangle_mesh), i.e. CGAL::Polygon_mesh_processing::do_intersect plus the bounded-side test.

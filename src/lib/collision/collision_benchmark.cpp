@@ -348,6 +348,9 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
     for (double rho : rhos) csv << ",solid_fn_rho" << rho << ",solid_fp_rho" << rho;
     csv << ",error_percent_rho" << rhos[main_rho] << ",solid_error_percent_rho" << rhos[main_rho]
         << ",tldi_ms,kd_tree_ms,kd_fn,kd_fp\n";
+    // Every case either test gets wrong at the main rho, to look at (pmorph collide --transform-b).
+    std::ofstream misses(options.output_directory + "/collision_misses_" + model->name + ".csv");
+    misses << "distance,step_y,step_z,exact,surfaces,solid,transform_b_row_major_3x4\n";
     const std::size_t per_distance = std::size_t(options.steps) * options.steps;
     for (int i = 0; i < options.distances; ++i) {
       std::size_t collisions = 0, kd_fn = 0, kd_fp = 0;
@@ -366,6 +369,15 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
           fp[r] += !exact && results[r].collides;
           sfn[r] += exact && !results[rhos.size() + r].collides;
           sfp[r] += !exact && results[rhos.size() + r].collides;
+        }
+        const bool surfaces = results[main_rho].collides, solid = results[rhos.size() + main_rho].collides;
+        if (surfaces != exact || solid != exact) {
+          misses << fixed(pose.distance, 2) << ',' << c / options.steps << ',' << c % options.steps << ',' << exact
+                 << ',' << surfaces << ',' << solid << ',';
+          const std::array<double, 12> m = pose.transform();
+          for (int k = 0; k < 12; ++k) misses << (k ? " " : "") << std::setprecision(17) << m[k];
+          misses << std::setprecision(6) << '\n';
+          misses.flush();
         }
         tldi_ms += results[main_rho].build_ms + results[main_rho].query_ms;
         if (options.baseline) {

@@ -21,6 +21,7 @@ struct Tile_scratch {
   std::size_t memory_bytes() const {
     return (a.offsets.capacity() + b.offsets.capacity()) * sizeof(std::uint32_t) +
            (a.fragments.capacity() + b.fragments.capacity()) * sizeof(Splat_fragment) +
+           (a.footprints.capacity() + b.footprints.capacity()) * sizeof(Splat_footprint) +
            (layers_a.capacity() + layers_b.capacity()) * sizeof(Peeled_layer);
   }
 };

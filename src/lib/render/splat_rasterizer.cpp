@@ -138,14 +138,10 @@ void Splat_tiles::project(const Camera_view& view, const std::vector<Splat_sourc
   chunk_ = std::max<std::size_t>(16384, (total + 31) / 32);
   chunks_ = (total + chunk_ - 1) / chunk_;
   ranges_.resize(total);
-  if (footprint_capacity_ < total) {  // not value-initialized: pass 2 writes the footprints it bins
-    footprints_.reset(new Splat_footprint[total]);
-    footprint_capacity_ = total;
-  }
   chunk_counts_.assign(chunks_ * tiles, 0);
   chunk_drawn_.assign(chunks_, 0);
   // Pass 1, every point: cull, project, and the tiles its disc may touch (stage 1 of the footprint only;
-  // stage 2 runs in pass 2 for the points of the tiles asked for).
+  // the full footprint is made in `fragments` for the tiles that are read).
   loop(parallel, total, chunk_, [&](std::size_t b, std::size_t e) {
     const std::size_t c = b / chunk_;
     std::uint32_t* counts = chunk_counts_.data() + c * tiles;
@@ -202,25 +198,14 @@ void Splat_tiles::bin(const std::vector<char>* active, bool parallel) {
   tile_begin_[tiles] = running;
   if (running > std::uint64_t(UINT32_MAX)) throw Parameter_error("points: more than 2^32 tile entries in one image");
   entries_.resize(running);
-  // Pass 2: the full footprint of every point reaching an active tile, and its entries there.
+  // Pass 2: the entries of the points reaching an active tile (their full footprints are made per tile, in
+  // `fragments`, only for the tiles a query actually reads).
   loop(parallel, ranges_.size(), chunk_, [&](std::size_t b, std::size_t e) {
     const std::size_t c = b / chunk_;
     std::uint32_t* cursor = chunk_counts_.data() + c * tiles;
     if (!chunk_active_[c]) return;  // none of its points reaches an active tile
-    std::size_t s = std::size_t(std::upper_bound(base_.begin(), base_.end(), b) - base_.begin()) - 1;
     for (std::size_t g = b; g < e; ++g) {
       const Tile_range& range = ranges_[g];
-      bool reaches = false;
-      for (int ty = range.ty0; ty <= range.ty1 && !reaches; ++ty)
-        for (int tx = range.tx0; tx <= range.tx1 && !reaches; ++tx)
-          reaches = tile_touches_[std::size_t(ty) * tiles_x_ + tx] != 0;
-      if (!reaches) continue;
-      while (g >= base_[s + 1]) ++s;
-      const Splat_source& src = sources_[s];
-      const std::size_t i = g - base_[s];
-      Splat_footprint& f = footprints_[g];
-      // The same computation as in pass 1, so it keeps the point (an empty range would only be a guard).
-      if (!footprint(view_, transformed(src, i), src.radii ? (*src.radii)[i] : src.radius, f)) f.i0 = 0, f.i1 = -1;
       for (int ty = range.ty0; ty <= range.ty1; ++ty)
         for (int tx = range.tx0; tx <= range.tx1; ++tx) {
           const std::size_t t = std::size_t(ty) * tiles_x_ + tx;
@@ -240,15 +225,26 @@ void Splat_tiles::fragments(std::size_t t, Tile_fragments& out) const {
   out.offsets.assign(pixels + 2, 0);
   const std::uint32_t* first = entries_.data() + tile_begin_[t];
   const std::uint32_t* last = entries_.data() + tile_begin_[t + 1];
+  // The full footprints of the tile's points (the same computation as in pass 1, so each keeps the point;
+  // an empty range would only be a guard).
+  out.footprints.resize(std::size_t(last - first));
+  std::size_t s = 0;
+  for (const std::uint32_t* g = first; g != last; ++g) {
+    while (*g >= base_[s + 1]) ++s;  // entries are in increasing point order
+    const Splat_source& src = sources_[s];
+    const std::size_t i = *g - base_[s];
+    Splat_footprint& f = out.footprints[std::size_t(g - first)];
+    if (!footprint(view_, transformed(src, i), src.radii ? (*src.radii)[i] : src.radius, f)) f.i0 = 0, f.i1 = -1;
+  }
   // Count into offsets[slot + 2], prefix-sum, then fill through offsets[slot + 1] as cursors: afterwards
   // offsets[slot] .. offsets[slot + 1] delimit the pixel's list.
-  for (const std::uint32_t* g = first; g != last; ++g)
-    for_each_covered_pixel(footprints_[*g], out.x0, out.y0, out.x1, out.y1,
+  for (const Splat_footprint& f : out.footprints)
+    for_each_covered_pixel(f, out.x0, out.y0, out.x1, out.y1,
                            [&](int i, int j, float) { ++out.offsets[out.slot(i, j) + 2]; });
   for (std::size_t q = 2; q < pixels + 2; ++q) out.offsets[q] += out.offsets[q - 1];
   out.fragments.resize(out.offsets[pixels + 1]);
   for (const std::uint32_t* g = first; g != last; ++g) {
-    const Splat_footprint& f = footprints_[*g];
+    const Splat_footprint& f = out.footprints[std::size_t(g - first)];
     for_each_covered_pixel(f, out.x0, out.y0, out.x1, out.y1, [&](int i, int j, float weight) {
       out.fragments[out.offsets[out.slot(i, j) + 1]++] = Splat_fragment{f.near_depth, f.far_depth, weight, *g};
     });
@@ -266,7 +262,7 @@ void Splat_tiles::fragments(std::size_t t, Tile_fragments& out) const {
 }
 
 std::size_t Splat_tiles::memory_bytes() const {
-  return footprint_capacity_ * sizeof(Splat_footprint) + ranges_.capacity() * sizeof(Tile_range) +
+  return ranges_.capacity() * sizeof(Tile_range) +
          chunk_active_.capacity() +
          (chunk_counts_.capacity() + chunk_drawn_.capacity() + tile_touches_.capacity() + entries_.capacity()) *
              sizeof(std::uint32_t) +

@@ -1,14 +1,15 @@
 // pmorph (compiled part): the software splat rasterizer shared by the renderer and the TLDI.
 //
 // Design (CPU stand-in for the paper's GPU passes), tile-binned so that every pass stays in cache:
-// 1. project: every point once (transform, cull, screen footprint), counting per fixed chunk of points how
-//    many footprints touch each 32 x 32 screen tile;
+// 1. project: every point once (transform, cull, projected disc), counting per fixed chunk of points how
+//    many discs may touch each 32 x 32 screen tile;
 // 2. bin: a counting sort of the points into the tiles that are asked for (all touched tiles for a full
 //    TLDI or a picture; for a collision only the tiles both clouds touch: the query needs no other pixel),
 //    each tile's points in index order (fixed chunks + prefix sums: independent of the thread schedule);
-// 3. per tile, on demand and in parallel over tiles: the tile's per-pixel fragment lists (count, prefix sum,
-//    fill, sort by depth) in a small reusable buffer. Everything the GPU pipeline derives per pixel
-//    (visibility, stacking, counter, back visibility, blending, normalization) is then a sweep over that
+// 3. per tile, on demand and in parallel over tiles: the full footprints of the tile's points and its
+//    per-pixel fragment lists (count, prefix sum, fill, sort by depth) in a small reusable buffer.
+//    Everything the GPU pipeline derives per pixel (visibility, stacking, counter, back visibility,
+//    blending, normalization) is then a sweep over that
 //    sorted list. Work and memory are O(N + fragments of the tiles asked for + tiles): no spatial
 //    hierarchy, no per-pixel array of the whole image.
 #ifndef PMORPH_SRC_RENDER_SPLAT_RASTERIZER_H
@@ -64,6 +65,7 @@ struct Tile_fragments {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the tile's pixel rectangle [x0, x1) x [y0, y1)
   std::vector<std::uint32_t> offsets;
   std::vector<Splat_fragment> fragments;
+  std::vector<Splat_footprint> footprints;  // scratch: the full footprints of the tile's points
   std::size_t slot(int i, int j) const { return std::size_t(j - y0) * std::size_t(x1 - x0) + std::size_t(i - x0); }
   const Splat_fragment* begin(int i, int j) const { return fragments.data() + offsets[slot(i, j)]; }
   const Splat_fragment* end(int i, int j) const { return fragments.data() + offsets[slot(i, j) + 1]; }
@@ -81,10 +83,10 @@ class Splat_tiles {
   /// Pass 1: every point of the sources projected, and per tile the number of points whose disc may touch
   /// it. The sources must stay alive until the last call of `bin`.
   void project(const Camera_view& view, const std::vector<Splat_source>& sources, bool parallel);
-  /// Pass 2 (once per project): the full footprints of the points reaching a tile t with active[t] != 0
-  /// (every touched tile when `active` is null), binned into those tiles.
+  /// Pass 2 (once per project): the points reaching a tile t with active[t] != 0 (every touched tile when
+  /// `active` is null), binned into those tiles.
   void bin(const std::vector<char>* active, bool parallel);
-  /// Pass 3: the fragment lists of tile t (binned by pass 2); `out` is reused.
+  /// Pass 3, on demand: the full footprints of tile t's points and its fragment lists; `out` is reused.
   void fragments(std::size_t t, Tile_fragments& out) const;
 
   int width() const { return width_; }
@@ -105,8 +107,6 @@ class Splat_tiles {
   std::vector<Splat_source> sources_;
   std::vector<std::size_t> base_;  // first point index of each source
   std::vector<Tile_range> ranges_;
-  std::unique_ptr<Splat_footprint[]> footprints_;  // written by pass 2 for the binned points only
-  std::size_t footprint_capacity_ = 0;
   std::vector<std::uint32_t> chunk_counts_;  // chunks_ x tiles, row-major by chunk; then per-chunk cursors
   std::vector<std::uint32_t> chunk_drawn_;
   std::vector<char> chunk_active_;

@@ -21,7 +21,14 @@ constexpr const char* spacing_help =
 
 struct Sequence_options : Morphology_options {
   std::string steps;
+  bool no_features = false;
 };
+
+void add_sequence_options(CLI::App& sub, Sequence_options& o) {
+  add_morphology_options(sub, o, spacing_help);
+  sub.add_flag("--no-features", o.no_features,
+               "Morphological sampler without its crease lines (blue noise only; the comparison of the paper's Fig. 13)");
+}
 
 // "OP:ELEMENT:SIZE": the element name may itself hold colons (lp:3, points:FILE).
 Morphology_step parse_step(Context& ctx, const std::string& text, double diagonal, const Input_options& in) {
@@ -49,6 +56,7 @@ int run(Context& ctx, const Sequence_options& o, const std::string& name, Morpho
   const Morphology_sequence sequence = make_sequence(cloud, diagonal);
   if (!o.pss_scale.empty()) parameters.pss_scale = parse_size(o.pss_scale, "--pss-scale").resolve(diagonal);
   if (!o.spacing.empty()) parameters.spacing = parse_size(o.spacing, "--spacing").resolve(diagonal);
+  parameters.detect_features = !o.no_features;
   parameters.random_seed = ctx.seed;
   parameters.parallel = ctx.threads != 1;
   parameters.callback = ctx.progress(name);
@@ -99,7 +107,7 @@ Command make_command(Morphology_operation operation) {
               : "Open a point cloud by a structuring element (erosion, morphological sampler, dilation)",
           [operation, name](CLI::App& sub, Context&) {
             auto o = std::make_shared<Sequence_options>();
-            add_morphology_options(sub, *o, spacing_help);
+            add_sequence_options(sub, *o);
             add_element_options(sub, *o);
             return std::function<int(Context&)>([o, operation, name](Context& ctx) {
               const Size_value size = parse_size(o->size, "--size");
@@ -115,7 +123,7 @@ Command make_chain_command() {
   return {"chain", "Apply a chain of dilations, erosions, closings and openings, resampling between steps",
           [](CLI::App& sub, Context&) {
             auto o = std::make_shared<Sequence_options>();
-            add_morphology_options(sub, *o, spacing_help);
+            add_sequence_options(sub, *o);
             sub.add_option("--steps", o->steps,
                            "Comma-separated OP:ELEMENT:SIZE, OP one of dilate, erode, close, open, SIZE absolute "
                            "or % of the input's diagonal, e.g. \"close:sphere:2%,open:cube:1%\"")

@@ -13,8 +13,11 @@ option(PMORPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PMORPH_BUILD_EXAMPLES "Build the examples (run as tests)" ON)
 option(PMORPH_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(PMORPH_WERROR "Treat warnings in project code as errors" OFF)
-option(PMORPH_FUZZ "Build the libFuzzer targets of the readers (clang only; see scripts/fuzz)" OFF)
-option(PMORPH_SANITIZE "Sanitizers for project code: address;undefined or thread" "")
+option(PMORPH_FUZZ "Build the libFuzzer targets (readers, CLI parameters; clang, ASan+UBSan; scripts/fuzz)" OFF)
+set(PMORPH_SANITIZE "" CACHE STRING "Sanitizers for project code, comma-separated: address,undefined or thread")
+if(PMORPH_FUZZ AND NOT PMORPH_SANITIZE MATCHES "address")
+  message(FATAL_ERROR "PMORPH_FUZZ needs -DPMORPH_SANITIZE=address,undefined (the fuzzers link the library)")
+endif()
 
 # CGAL templates compile slowly: reuse objects across clean builds when ccache is there.
 find_program(CCACHE_PROGRAM ccache)

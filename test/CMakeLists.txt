@@ -15,7 +15,9 @@ foreach(source ${PMORPH_TEST_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE pmorph_test_support)
   pmorph_project_warnings(${name})
-  add_dependencies(${name} pmorph_cli)
+  if(name MATCHES "cli")  # the CLI suites run the built pmorph; the others need not wait for it
+    add_dependencies(${name} pmorph_cli)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "CGAL_DATA_DIR=${PMORPH_CGAL_DATA_DIR}" LABELS unit)
 endforeach()

@@ -16,6 +16,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #endif
+#ifdef PMORPH_TSAN_THREADS
+#include <exception>
+#include <thread>
+#include <vector>
+#include <tbb/global_control.h>
+#endif
 
 namespace pmorph {
 
@@ -57,7 +63,35 @@ bool chunked_for(std::size_t n, ChunkBody&& body, const Progress_callback& callb
     body(b, e);
     report(e - b);
   };
-#ifdef CGAL_LINKED_WITH_TBB
+#ifdef PMORPH_TSAN_THREADS
+  // ThreadSanitizer builds only (scripts/sanitize tsan, PMORPH_SANITIZE=thread): libtbb.so is not
+  // instrumented, so its task hand-offs are invisible to TSan and the TBB code instantiated here is reported
+  // as racing with itself. The same chunks are run instead by as many std::threads as TBB would use
+  // (tbb::global_control's limit), which TSan follows: every report is then about the bodies.
+  if constexpr (std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value) {
+    const std::size_t chunks = (n + chunk - 1) / chunk;
+    const std::size_t threads = std::min<std::size_t>(
+        chunks, std::max<std::size_t>(1, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    auto worker = [&] {
+      try {
+        for (std::size_t c; (c = next++) < chunks;) run_chunk(c * chunk, std::min(n, (c + 1) * chunk));
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        stop = true;
+      }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
+    return !stop;
+  }
+#elif defined(CGAL_LINKED_WITH_TBB)
   if constexpr (std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value) {
     const std::size_t chunks = (n + chunk - 1) / chunk;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1),

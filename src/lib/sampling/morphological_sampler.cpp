@@ -377,7 +377,7 @@ Cell_grid build_grid(const std::vector<Vector3>& points, const std::vector<Vecto
     if (keyed[a] != keyed[b]) return keyed[a] < keyed[b];
     return a < b;
   };
-#ifdef CGAL_LINKED_WITH_TBB
+#if defined(CGAL_LINKED_WITH_TBB) && !defined(PMORPH_TSAN_THREADS)  // TSan builds: see internal/parallel.h
   if (parallel) tbb::parallel_sort(g.order.begin(), g.order.end(), less);
   else
 #endif

@@ -15,7 +15,7 @@ namespace pmorph::internal {
 /// on the order of the candidates, which keeps every caller deterministic.
 class Poisson_disk_grid {
  public:
-  explicit Poisson_disk_grid(double radius) : r_(radius), r2_(radius * radius), inv_(1 / radius) {}
+  explicit Poisson_disk_grid(double radius) : r2_(radius * radius), inv_(1 / radius) {}
 
   /// True when a point already accepted lies within `radius` of p.
   bool is_covered(const Vector3& p) const { return is_covered(p, r2_); }
@@ -50,7 +50,7 @@ class Poisson_disk_grid {
     const auto u = [](std::int64_t v) { return std::uint64_t(v + (std::int64_t(1) << 20)) & 0x1FFFFF; };
     return u(x) | (u(y) << 21) | (u(z) << 42);
   }
-  double r_, r2_, inv_;
+  double r2_, inv_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
   std::vector<Vector3> points_;
 };

@@ -29,6 +29,31 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count, co
   return values;
 }
 
+void apply_affine_transform(Oriented_point_cloud& cloud, const std::string& text, const std::string& option) {
+  if (text.empty()) return;
+  const std::vector<double> m = parse_numbers(text, 16, option);
+  if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1)
+    throw Usage_error(option + ": the last row must be 0,0,0,1 (affine transforms only)");
+  Eigen::Matrix3d linear;
+  linear << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
+  const Vector3 t(m[3], m[7], m[11]);
+  const double determinant = linear.determinant();
+  if (!std::isfinite(determinant) || std::abs(determinant) < 1e-300)
+    throw Usage_error(option + ": the matrix is singular or its entries are too large");
+  const Eigen::Matrix3d normal_matrix = linear.inverse().transpose();
+  Oriented_point_cloud moved = cloud;
+  for (Vector3& p : moved.points) p = linear * p + t;
+  for (Vector3& n : moved.normals) {
+    n = normal_matrix * n;
+    const double length = n.norm();
+    if (!(length > 0) || !std::isfinite(length)) throw Usage_error(option + ": a normal does not survive the matrix");
+    n /= length;
+  }
+  for (const Vector3& p : moved.points)
+    if (!p.allFinite()) throw Usage_error(option + ": the transformed coordinates overflow");
+  cloud = std::move(moved);
+}
+
 void add_camera_options(CLI::App& sub, Camera_options& options, bool framing, int default_resolution) {
   options.resolution = default_resolution;
   sub.add_option("--camera", options.camera,

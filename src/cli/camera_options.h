@@ -15,6 +15,11 @@ namespace pmorph::cli {
 /// Parses "a,b,c,..." into exactly `count` finite numbers; Usage_error naming `option` otherwise.
 std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& option);
 
+/// Applies the row-major 4 x 4 affine matrix `text` (16 numbers; empty: identity) to the points and, by the
+/// inverse transpose of its linear part, renormalized, to the normals. Usage_error naming `option` when the
+/// matrix is not affine, is singular or badly scaled (a transformed point or normal is not finite).
+void apply_affine_transform(Oriented_point_cloud& cloud, const std::string& text, const std::string& option);
+
 struct Camera_options {
   std::string camera;  ///< "EX,EY,EZ,CX,CY,CZ,UX,UY,UZ"; empty: the command's default
   std::optional<double> fov, near_plane, far_plane;

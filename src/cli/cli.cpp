@@ -71,6 +71,15 @@ double bbox_diagonal(const Oriented_point_cloud& cloud) {
   return (hi - lo).norm();
 }
 
+double Size_value::resolve(double diagonal) const {
+  if (!percent) return value;
+  const double length = value * diagonal / 100.0;
+  if (!(length > 0) || !std::isfinite(length))
+    throw Parameter_error(option + ": " + str() + " of the bounding-box diagonal " + std::to_string(diagonal) +
+                      " is not a usable length");
+  return length;
+}
+
 std::string Size_value::str() const {
   std::ostringstream out;
   out << std::setprecision(17) << value << (percent ? "%" : "");
@@ -79,6 +88,7 @@ std::string Size_value::str() const {
 
 Size_value parse_size(const std::string& text, const std::string& option) {
   Size_value size;
+  size.option = option;
   std::string number = text;
   if (!number.empty() && number.back() == '%') {
     size.percent = true;

@@ -47,7 +47,9 @@ bool interrupted();
 struct Size_value {
   double value = 0;
   bool percent = false;
-  double resolve(double diagonal) const { return percent ? value * diagonal / 100.0 : value; }
+  std::string option;  ///< the option it came from, for errors
+  /// The length; Parameter_error when a percentage of `diagonal` is 0 (a one-point cloud), underflows or overflows.
+  double resolve(double diagonal) const;
   std::string str() const;
 };
 /// Parses "0.02" or "2%". Throws Usage_error naming `option` on anything else, zero or negative.

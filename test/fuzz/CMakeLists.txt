@@ -1,19 +1,24 @@
-# libFuzzer targets for the file readers (configure with clang and -DPMORPH_FUZZ=ON; scripts/fuzz does it).
+# libFuzzer targets (configure with clang, -DPMORPH_FUZZ=ON -DPMORPH_SANITIZE=address,undefined; scripts/fuzz).
+# They link the library of this build tree, instrumented with ASan + UBSan and libFuzzer's coverage
+# (cmake/pmorph_warnings.cmake), the same one the unit tests of the tree run on.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "PMORPH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
-# Only the parsers, instrumented once for every target, with AddressSanitizer and UBSan.
-set(PMORPH_FUZZ_FLAGS -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined)
-add_library(pmorph_fuzz_readers STATIC
-  ${PROJECT_SOURCE_DIR}/src/lib/io/io_util.cpp ${PROJECT_SOURCE_DIR}/src/lib/io/ply_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/lib/io/xyz_reader.cpp ${PROJECT_SOURCE_DIR}/src/lib/io/mesh_readers.cpp)
-target_include_directories(pmorph_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src/lib)
-target_link_libraries(pmorph_fuzz_readers PUBLIC CGAL::CGAL Eigen3::Eigen)
-target_compile_options(pmorph_fuzz_readers PRIVATE ${PMORPH_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
+# The file readers, one target per format (the parsers of src/lib/io, below the public read functions).
 foreach(format ply xyz off obj stl)
   add_executable(fuzz_${format} fuzz_readers.cpp)
   target_compile_definitions(fuzz_${format} PRIVATE PMORPH_FUZZ_FORMAT=".${format}")
-  target_link_libraries(fuzz_${format} PRIVATE pmorph_fuzz_readers)
-  target_compile_options(fuzz_${format} PRIVATE ${PMORPH_FUZZ_FLAGS} -fsanitize=fuzzer)
-  target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_include_directories(fuzz_${format} PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
+  target_link_libraries(fuzz_${format} PRIVATE pmorph::pmorph)
+  pmorph_project_warnings(fuzz_${format})
+  target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The CLI's parameter parsers (sizes, elements, camera, transforms, chain steps), with the CLI sources
+# that hold them.
+add_executable(fuzz_cli_params fuzz_cli_params.cpp
+  ${PROJECT_SOURCE_DIR}/src/cli/cli.cpp ${PROJECT_SOURCE_DIR}/src/cli/camera_options.cpp
+  ${PROJECT_SOURCE_DIR}/src/cli/morphology_options.cpp ${PROJECT_SOURCE_DIR}/src/cli/io_options.cpp)
+target_include_directories(fuzz_cli_params PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+target_link_libraries(fuzz_cli_params PRIVATE pmorph::pmorph CLI11::CLI11 nlohmann_json::nlohmann_json)
+pmorph_project_warnings(fuzz_cli_params)
+target_link_options(fuzz_cli_params PRIVATE -fsanitize=fuzzer)

@@ -17,6 +17,9 @@ struct Morphology_sampling_parameters {
   /// Output spacing h: no two output points are closer than h and every point of the result has one
   /// within about h. 0: half the input's mean spacing, at most scale / 2.
   double spacing = 0;
+  /// Memory budget: Parameter_error, before any work, when the output is estimated to exceed this many
+  /// points (see morphology_output_estimate()). The default bounds a run to a few GB.
+  std::size_t max_points = 50'000'000;
   std::uint64_t random_seed = 0;
   bool parallel = true;
   Progress_callback callback;
@@ -43,6 +46,20 @@ struct Morphology_report {
   std::size_t not_converged = 0, wrong_side = 0, undefined = 0;
   int rounds = 0;                         ///< surface-growing rounds after the initial seeds
 };
+
+/// The output size sample_morphology() expects, checked against max_points before any projection: the input
+/// samples (n of them, mean nearest-neighbour spacing d) cover an area of about n (sqrt(3)/2) d^2, which a
+/// packing of spacing h covers with n (d/h)^2 points; a dilation grows the area by at most
+/// ((D + 2 r) / D)^2 (D the samples' bounding-box diagonal, r the element's bounding radius). `bytes` is
+/// what those points and their search grid take (the lower bound of the run's memory).
+struct Morphology_output_estimate {
+  double points = 0;
+  double bytes = 0;
+};
+Morphology_output_estimate morphology_output_estimate(const Oriented_point_cloud& samples, double mean_spacing,
+                                                      double spacing, Morphology_side side, double element_radius);
+/// Parameter_error naming `max_points` (and the estimate in points and GB) when `estimate` exceeds it.
+void check_morphology_budget(const Morphology_output_estimate& estimate, double spacing, std::size_t max_points);
 
 /// Samples the dilation (or erosion) of `surface` by `element`: the input samples offset by the element
 /// (p + b*(n)) are projected with P^inf and thinned (Poisson disk of radius = spacing, in a fixed order);

@@ -43,6 +43,8 @@ struct Morphology_sequence_parameters {
   /// Each elementary step samples its result this many times finer than σ_p (the dense Π_2D that Σ thins;
   /// the sampler wants several candidates per σ_p² to choose from).
   double dense_oversampling = 3;
+  /// Memory budget of every step's dense sampling (Morphology_sampling_parameters::max_points).
+  std::size_t max_points = 50'000'000;
   /// Also pass the last step's result through Σ (then the output has feature_count > 0 where there are
   /// creases); false: the output is the last step's dense sampling.
   bool resample_result = false;

@@ -30,22 +30,6 @@ void add_sequence_options(CLI::App& sub, Sequence_options& o) {
                "Morphological sampler without its crease lines (blue noise only; the comparison of the paper's Fig. 13)");
 }
 
-// "OP:ELEMENT:SIZE": the element name may itself hold colons (lp:3, points:FILE).
-Morphology_step parse_step(Context& ctx, const std::string& text, double diagonal, const Input_options& in) {
-  const std::size_t first = text.find(':'), last = text.rfind(':');
-  if (first == std::string::npos || first == last)
-    throw Usage_error("--steps: '" + text + "' is not OP:ELEMENT:SIZE (e.g. dilate:sphere:1%)");
-  Morphology_step step;
-  try {
-    step.operation = morphology_operation_from_string(text.substr(0, first), "--steps");
-  } catch (const Parameter_error& e) {
-    throw Usage_error(e.what());
-  }
-  const double s = parse_size(text.substr(last + 1), "--steps").resolve(diagonal);
-  step.element = load_structuring_element(ctx, text.substr(first + 1, last - first - 1), s, in, "--steps");
-  return step;
-}
-
 int run(Context& ctx, const Sequence_options& o, const std::string& name, Morphology_sequence_parameters parameters,
         const std::function<Morphology_sequence(const Oriented_point_cloud&, double)>& make_sequence) {
   check_output_path(o.output);
@@ -57,6 +41,7 @@ int run(Context& ctx, const Sequence_options& o, const std::string& name, Morpho
   if (!o.pss_scale.empty()) parameters.pss_scale = parse_size(o.pss_scale, "--pss-scale").resolve(diagonal);
   if (!o.spacing.empty()) parameters.spacing = parse_size(o.spacing, "--spacing").resolve(diagonal);
   parameters.detect_features = !o.no_features;
+  parameters.max_points = o.max_points;
   parameters.random_seed = ctx.seed;
   parameters.parallel = ctx.threads != 1;
   parameters.callback = ctx.progress(name);
@@ -130,13 +115,9 @@ Command make_chain_command() {
                 ->required();
             return std::function<int(Context&)>([o](Context& ctx) {
               return run(ctx, *o, "chain", {}, [&](const Oriented_point_cloud&, double diagonal) {
-                Morphology_sequence sequence;
-                std::stringstream list(o->steps);
-                std::string item;
-                while (std::getline(list, item, ','))
-                  if (!item.empty()) sequence.push_back(parse_step(ctx, item, diagonal, o->in));
-                if (sequence.empty()) throw Usage_error("--steps: no step given");
-                return sequence;
+                return parse_steps(o->steps, diagonal, [&](const std::string& spec, double s) {
+                  return load_structuring_element(ctx, spec, s, o->in, "--steps");
+                });
               });
             });
           }};

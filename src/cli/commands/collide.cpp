@@ -20,21 +20,6 @@ struct Collide_command_options {
   Input_options in;
 };
 
-/// Applies a row-major 4 x 4 affine matrix to points and (by its linear part, renormalized) to normals.
-void apply(Oriented_point_cloud& cloud, const std::string& text, const std::string& option) {
-  if (text.empty()) return;
-  const std::vector<double> m = parse_numbers(text, 16, option);
-  if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1)
-    throw Usage_error(option + ": the last row must be 0,0,0,1 (affine transforms only)");
-  Eigen::Matrix3d linear;
-  linear << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
-  const Vector3 t(m[3], m[7], m[11]);
-  if (std::abs(linear.determinant()) < 1e-300) throw Usage_error(option + ": the matrix is singular");
-  const Eigen::Matrix3d normal_matrix = linear.inverse().transpose();
-  for (Vector3& p : cloud.points) p = linear * p + t;
-  for (Vector3& n : cloud.normals) n = (normal_matrix * n).normalized();
-}
-
 const bool registered = register_command(
     {"collide", "Collision and separation distance of two point clouds through their TLDIs",
      [](CLI::App& sub, Context&) {
@@ -59,8 +44,8 @@ const bool registered = register_command(
          options->in.estimate_normals = !options->png.empty();
          Oriented_point_cloud a = load_points(ctx, options->a, options->in, "input_a");
          Oriented_point_cloud b = load_points(ctx, options->b, options->in, "input_b");
-         apply(a, options->transform_a, "--transform-a");
-         apply(b, options->transform_b, "--transform-b");
+         apply_affine_transform(a, options->transform_a, "--transform-a");
+         apply_affine_transform(b, options->transform_b, "--transform-b");
          Vector3 lo, hi;
          bounding_box({&a, &b}, lo, hi);
          Camera fallback;  // the paper's benchmark camera

@@ -37,6 +37,7 @@ Command make_command(Morphology_side side) {
               const double mean_spacing = estimate_mean_spacing(cloud);
               parameters.spacing = o->spacing.empty() ? std::min(mean_spacing / 2, s / 2)
                                                       : parse_size(o->spacing, "--spacing").resolve(diagonal);
+              parameters.max_points = o->max_points;
               parameters.random_seed = ctx.seed;
               parameters.parallel = ctx.threads != 1;
               parameters.callback = ctx.progress(name);

@@ -117,6 +117,7 @@ Morphology_sequence_report apply_morphology_sequence(const Oriented_point_cloud&
 
     Morphology_sampling_parameters sampling;
     sampling.spacing = report.spacing / parameters.dense_oversampling;
+    sampling.max_points = parameters.max_points;
     sampling.random_seed = step_seed(parameters.random_seed, k);
     sampling.parallel = parameters.parallel;
     sampling.projection = parameters.projection;

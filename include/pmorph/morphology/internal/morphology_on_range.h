@@ -22,6 +22,8 @@ PMORPH_ADD_NAMED_PARAMETER(surface_kind_t, surface_kind)
 PMORPH_ADD_NAMED_PARAMETER(pss_scale_t, pss_scale)
 /// `pmorph::parameters::projection_parameters(Morphological_projection_parameters)`: the projection's knobs.
 PMORPH_ADD_NAMED_PARAMETER(projection_parameters_t, projection_parameters)
+/// `pmorph::parameters::max_points(n)`: memory budget, in estimated output points (default 50 000 000).
+PMORPH_ADD_NAMED_PARAMETER(max_points_t, max_points)
 
 namespace pmorph::internal {
 
@@ -41,6 +43,8 @@ Morphology_report morphology_on_range(Morphology_side side, const PointRange& po
   const Surface_kind kind = choose_parameter(get_parameter(np, internal_np::surface_kind_t_value), Surface_kind::apss);
   Morphology_sampling_parameters parameters;
   parameters.spacing = choose_parameter(get_parameter(np, internal_np::spacing_t_value), 0.0);
+  parameters.max_points =
+      std::size_t(choose_parameter(get_parameter(np, internal_np::max_points_t_value), parameters.max_points));
   parameters.random_seed = std::uint64_t(choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u));
   parameters.callback = choose_parameter(get_parameter(np, CGAL::internal_np::callback), Progress_callback());
   parameters.parallel = std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value;

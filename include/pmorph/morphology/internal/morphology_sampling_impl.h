@@ -35,6 +35,10 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   Morphology_report report;
   output = Oriented_point_cloud();
   if (centers) centers->clear();
+  // 0 means automatic; a negative or NaN spacing is a mistake, not a request for the default.
+  if (!(parameters.spacing >= 0) || !std::isfinite(parameters.spacing))
+    throw Parameter_error("spacing: must be positive and finite, or 0 for automatic (got " +
+                          std::to_string(parameters.spacing) + ")");
   const Morphological_projector<Element> projector(surface, element, side, parameters.projection);
   const double h = parameters.spacing > 0
                        ? parameters.spacing
@@ -43,6 +47,9 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     throw Parameter_error("spacing: must be positive and finite (got " + std::to_string(parameters.spacing) + ")");
   report.spacing = h;
   const Oriented_point_cloud& samples = surface.samples();
+  check_morphology_budget(morphology_output_estimate(samples, projector.mean_sample_spacing(), h, side,
+                                                     element.bounding_radius()),
+                          h, parameters.max_points);
 
   std::vector<Morphological_projection> results;
   // Projects every start point with P^inf into its own slot (deterministic whatever the threads).

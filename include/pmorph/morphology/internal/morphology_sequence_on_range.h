@@ -24,6 +24,8 @@ Morphology_sequence_report morphology_sequence_on_range(const Morphology_sequenc
 #endif
   Morphology_sequence_parameters parameters;
   parameters.spacing = choose_parameter(get_parameter(np, internal_np::spacing_t_value), 0.0);
+  parameters.max_points =
+      std::size_t(choose_parameter(get_parameter(np, internal_np::max_points_t_value), parameters.max_points));
   parameters.pss_scale = choose_parameter(get_parameter(np, internal_np::pss_scale_t_value), 0.0);
   parameters.surface = choose_parameter(get_parameter(np, internal_np::surface_kind_t_value), Surface_kind::apss);
   parameters.resample_result = choose_parameter(get_parameter(np, internal_np::resample_result_t_value), false);

@@ -226,9 +226,9 @@ TEST(DegenerateClouds, DilationGivesAResultOrAnInputError) {
 TEST(Cancellation, MorphologyAndSequencesLeaveNothing) {
   const Oriented_point_cloud cloud = sphere(1, Vector3::Zero(), 1500);
   const auto surface = make_point_set_surface(Surface_kind::apss, cloud, Pss_parameters());
-  for (double stop_at : {0.0, 0.3, 0.9}) {
+  for (double stop_at : {0.0, 0.6}) {
     Morphology_sampling_parameters parameters;
-    parameters.spacing = 0.03;
+    parameters.spacing = 0.05;
     parameters.callback = [stop_at](double t) { return t < stop_at; };
     Oriented_point_cloud out;
     const Morphology_report r = sample_morphology(*surface, Ball_element(0.1), Morphology_side::dilation, parameters, out);

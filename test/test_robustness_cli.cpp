@@ -173,7 +173,9 @@ TEST_F(Robustness_cli, DegenerateCloudsGiveAResultOrAClearError) {
     for (const std::string command : {"dilate", "erode", "close"}) {
       const Cli_run r = run(command + " " + in + " -o " + out(name + ".ply") + " --se sphere --size 0.1");
       EXPECT_TRUE(r.status == 0 || r.status == 1) << name << " " << command << ": status " << r.status << " " << r.err;
-      if (r.status == 1) EXPECT_NE(r.err.find("error"), std::string::npos) << name << " " << command << ": " << r.err;
+      if (r.status == 1) {
+        EXPECT_NE(r.err.find("error"), std::string::npos) << name << " " << command << ": " << r.err;
+      }
       std::cout << "[ outcome  ] " << command << " " << name << ": status " << r.status << " "
                 << r.err.substr(0, r.err.find('\n')) << "\n";
     }

@@ -150,6 +150,57 @@ TEST(Morphology, CubeDilatedByACubeIsACube) {
   EXPECT_LT(c.coverage_max, 2 * h);
 }
 
+// S + cube(s) = cube(s) + S: the box of half side s rounded by R. Each output point is classified by the
+// part of the cube that touches the sphere there (exact closest feature of the box: 1 face, 2 an edge, 3 a
+// vertex); per class, the largest position error and the worst normal (cosine to the exact normal).
+struct Contact_check {
+  double max_error[4] = {0, 0, 0, 0}, min_normal_cos[4] = {1, 1, 1, 1};
+  int count[4] = {0, 0, 0, 0};
+};
+
+Contact_check sphere_dilated_by_a_cube(double R, double s, double h) {
+  const Analytic_surface sphere(Analytic_surface::sphere, Vector3(R, R, R), pmorph_test::sample_sphere(R, 6000), 0.1);
+  Oriented_point_cloud out;
+  const Morphology_report rep = sample_morphology(sphere, Cube_element(s), Morphology_side::dilation, sampling(h), out);
+  EXPECT_EQ(rep.status, Morphology_status::success) << rep.message;
+  const Vector3 half = Vector3::Constant(s);
+  Contact_check c;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Vector3& y = out.points[i];
+    const int k = int((y.cwiseAbs().array() > s).count());
+    const Vector3 exact = (y - box_closest(y, half)).normalized();
+    c.max_error[k] = std::max(c.max_error[k], std::abs(pmorph_test::rounded_box_distance(y, half, R)));
+    c.min_normal_cos[k] = std::min(c.min_normal_cos[k], exact.dot(out.normals[i]));
+    ++c.count[k];
+  }
+  for (int k = 1; k <= 3; ++k)
+    std::printf("contact %s: %d points, max error %.2e, worst normal cos %.4f\n", k == 1 ? "face" : k == 2 ? "edge" : "vertex",
+                c.count[k], c.max_error[k], c.min_normal_cos[k]);
+  return c;
+}
+
+TEST(Morphology, SphereDilatedByACubeHasTheSpheresNormalsAtTheCubesVertices) {
+  // Where a cube's vertex touches the sphere, the result's normal is the sphere's there, not the cube's
+  // (sub)gradient, which is off by up to 55 degrees.
+  const Contact_check c = sphere_dilated_by_a_cube(1.0, 0.3, 0.04);
+  ASSERT_GT(c.count[1], 100);
+  ASSERT_GT(c.count[3], 100);
+  EXPECT_LT(c.max_error[3], 1e-4);
+  EXPECT_GT(c.min_normal_cos[3], 0.999);
+  // Face contacts next to an edge share some of the edge's centre error (below).
+  EXPECT_LT(c.max_error[1], 1e-3);
+  EXPECT_GT(c.min_normal_cos[1], 0.999);
+}
+
+// Known gap: where a cube's edge touches the sphere, B_c(x) is flat to first order along the edge, the
+// centre refinement stops up to ~0.05 away from the true centre, and the point ends on a face of a
+// misplaced cube: position errors up to 4e-3 (0.1 spacing) and face normals instead of the sphere's.
+TEST(Morphology, DISABLED_SphereDilatedByACubeAtTheCubesEdges) {
+  const Contact_check c = sphere_dilated_by_a_cube(1.0, 0.3, 0.04);
+  EXPECT_LT(c.max_error[2], 2e-3);
+  EXPECT_GT(c.min_normal_cos[2], 0.99);
+}
+
 TEST(Morphology, CubeErodedByAnOctahedronIsASmallerCube) {
   // x + B inside the box iff the octahedron's vertices x +- s e_k are: |x_k| <= 1 - s.
   const Vector3 half(1, 1, 1);

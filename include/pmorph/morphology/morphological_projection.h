@@ -121,6 +121,7 @@ class Morphological_projector {
   bool behind_nearest_sample(const Vector3& x) const;
   void to_original_indices(Morphological_projection& r) const;
   void refine_center(const Vector3& x, Morphological_mode& mode, bool on_surface) const;
+  Vector3 result_normal(const Vector3& x, const Morphological_mode& mode) const;
 
   Element element_;
   Morphology_side side_;

@@ -6,9 +6,13 @@
 #include <pmorph/error.h>
 #include <pmorph/morphology/internal/poisson_disk.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 
 namespace pmorph {
@@ -371,6 +375,65 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
   m.value = value;
 }
 
+// The outward normal of the result at x = c* + b (Appendix A.9). On a smooth input the normal cone of
+// X + B at x is N_X(c*) ^ N_B(b). Where the element is smooth at b that is grad B. Where it is not (a cube's
+// vertex or edge touching the surface) grad B is only one subgradient, off by up to 55 degrees, and the
+// normal is the input's at c*, which lies in N_B(b). The paper corrects grad B by the derivative of c*
+// (Eq. 42-44); we use this closed form instead: the input normal n projected onto N_B(b), the cone spanned
+// by the element's gradients around b (projection onto the cone: the best non-negative combination
+// of at most three of them). The projection also absorbs the error of c* along a flat direction (a cube's
+// edge slides along the surface), which makes n itself tilt out of the cone. A ball is smooth: grad B.
+template <typename E>
+Vector3 Morphological_projector<E>::result_normal(const Vector3& x, const Morphological_mode& m) const {
+  const Vector3 gradient = element_.gradient_at(m.center, x).normalized();
+  if constexpr (E::is_euclidean_ball) {
+    return sign_ * gradient;
+  } else {
+    const double nn = m.normal.norm();
+    if (!(nn > 0)) return sign_ * gradient;
+    const Vector3 n = m.normal / nn;
+    constexpr int max_generators = 8;
+    std::array<Vector3, max_generators> generators;
+    int k = 0;
+    generators[k++] = gradient;
+    // The polish leaves a vertex contact within about 1e-4 x scale of the vertex: look that far around b.
+    const double delta = 1e-3 * element_.scale();
+    for (int d = 0; d < 27 && k < max_generators; ++d) {
+      const Vector3 direction(d % 3 - 1, d / 3 % 3 - 1, d / 9 - 1);
+      if (direction.isZero()) continue;
+      const Vector3 g = element_.gradient_at(m.center, x + delta * direction.normalized()).normalized();
+      bool known = false;
+      for (int j = 0; j < k && !known; ++j) known = (generators[j] - g).squaredNorm() < 1e-10;
+      if (!known && g.allFinite()) generators[k++] = g;
+    }
+    if (k == 1) return sign_ * gradient;
+    // Smallest residual |G_S l - n| over subsets S of one to three generators with l > 0.
+    Vector3 best = gradient;
+    double best_residual = std::numeric_limits<double>::infinity();
+    const auto consider = [&](std::initializer_list<int> subset) {
+      Eigen::Matrix<double, 3, Eigen::Dynamic> G(3, int(subset.size()));
+      int c = 0;
+      for (int j : subset) G.col(c++) = generators[std::size_t(j)];
+      const Eigen::MatrixXd normal_matrix = G.transpose() * G;
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal_matrix);
+      if (ldlt.info() != Eigen::Success || !(std::abs(normal_matrix.determinant()) > 1e-12)) return;
+      const Eigen::VectorXd l = ldlt.solve(G.transpose() * n);
+      if ((l.array() <= 0).any()) return;
+      const Vector3 v = G * l;
+      const double residual = (v - n).squaredNorm();
+      if (residual < best_residual && v.norm() > 1e-6) best_residual = residual, best = v.normalized();
+    };
+    for (int a = 0; a < k; ++a) {
+      consider({a});
+      for (int b = a + 1; b < k; ++b) {
+        consider({a, b});
+        for (int c = b + 1; c < k; ++c) consider({a, b, c});
+      }
+    }
+    return sign_ * best;
+  }
+}
+
 template <typename E>
 Morphological_projection Morphological_projector<E>::project(const Vector3& x) const {
   Morphological_projection r;
@@ -385,8 +448,7 @@ Morphological_projection Morphological_projector<E>::project(const Vector3& x) c
   }
   r.point = step(x, f);
   r.center = f.modes[f.best].center;
-  const Vector3 g = element_.gradient_at(r.center, r.point);
-  r.normal = sign_ * g.normalized();
+  r.normal = result_normal(r.point, f.modes[f.best]);
   r.number_of_modes = f.n;
   r.modes = f.modes;
   to_original_indices(r);
@@ -499,8 +561,7 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
   r.number_of_modes = f.n;
   r.modes = f.modes;
   to_original_indices(r);
-  const Vector3 g = element_.gradient_at(m.center, x);
-  r.normal = sign_ * g.normalized();
+  r.normal = result_normal(x, m);
   // The result must lie on the requested crust: outside the shape for a dilation, inside for an erosion.
   if (!clean)
     r.status = Morphological_projection_status::not_converged;

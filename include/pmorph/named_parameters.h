@@ -17,7 +17,7 @@
 #define PMORPH_ADD_NAMED_PARAMETER(TAG, FUNCTION)                                                      \
   namespace pmorph {                                                                                   \
   namespace internal_np {                                                                              \
-  enum TAG { TAG##_value };                                                                            \
+  enum TAG { TAG##_value }; /* NOLINT(bugprone-macro-parentheses): a name, not an expression */        \
   }                                                                                                    \
   namespace parameters {                                                                               \
   template <typename T>                                                                                \

@@ -111,7 +111,7 @@ void Neighbor_search::for_each_slot_in_ball(const Vector3& center, double radius
       const std::int64_t x0 = std::max(lo[0], clamped_cell(c.x() - w, 0));
       const std::int64_t x1 = std::min(hi[0], clamped_cell(c.x() + w, 0));
       if (x0 > x1) continue;
-      const std::size_t row = std::size_t((iz * ny + iy) * nx);
+      const auto row = std::size_t((iz * ny + iy) * nx);
       const std::uint32_t b = cell_start_[row + std::size_t(x0)], e = cell_start_[row + std::size_t(x1) + 1];
       for (std::uint32_t s = b; s < e; ++s) {
         const double d2 = (points_[s] - center).squaredNorm();

@@ -36,8 +36,8 @@ Triangle_soup read_off(const std::string& path, const std::string& text) {
   std::string_view token;
   if (!tokens.skip_blank_lines() || !tokens.next_on_line(token)) fail(path, "empty file");
   // OFF, COFF, NOFF, CNOFF, NCOFF, STOFF...: the prefixes only add per-vertex values, which are skipped.
-  if (token.size() < 3 || token.substr(token.size() - 3) != "OFF" || token.find("4") != std::string_view::npos ||
-      token.find("n") != std::string_view::npos)
+  if (token.size() < 3 || token.substr(token.size() - 3) != "OFF" || token.find('4') != std::string_view::npos ||
+      token.find('n') != std::string_view::npos)
     fail(path, "line 1: not an OFF file (expected 'OFF', 'COFF', 'NOFF'..., got " + quoted(token) + ")");
   long long counts[3] = {0, 0, 0};
   int got = 0;
@@ -147,7 +147,7 @@ Triangle_soup read_stl(const std::string& path, const std::string& bytes) {
         const char* record = bytes.data() + 84 + 50 * std::size_t(t) + 12;  // skip the stored normal
         for (int v = 0; v < 3; ++v) {
           float xyz[3];
-          std::memcpy(xyz, record + 12 * v, 12);
+          std::memcpy(xyz, record + 12 * std::size_t(v), 12);
           Vector3 p(xyz[0], xyz[1], xyz[2]);
           if (!io_internal::is_finite(p)) fail(path, "triangle " + std::to_string(t) + ": non-finite coordinate");
           soup.vertices.push_back(p);

@@ -46,9 +46,13 @@ double percentile(std::vector<double> v, double q) {
 Vector3 vec(const Triangle_mesh::Point& p) { return Vector3(p.x(), p.y(), p.z()); }
 
 // Exact samples of the offset surface {d_I = s} on the side `sign` (+1: ∂D, -1: ∂E), at spacing about delta.
-std::vector<Vector3> offset_surface(const Triangle_mesh& mesh, const pmorph_test::Mesh_offset_reference& reference,
-                                    double s, double sign, double delta) {
+std::vector<Vector3> offset_surface(const Triangle_mesh& mesh, double s, double sign, double delta) {
   namespace PMP = CGAL::Polygon_mesh_processing;
+  using Reference = pmorph_test::Mesh_offset_reference;
+  // Unsigned distances suffice: a candidate at distance s from the mesh along a direction of its point's
+  // cone has not crossed the mesh (it would be closer), so it is on the cone's side.
+  Reference::Tree tree(faces(mesh).first, faces(mesh).second, mesh);
+  tree.accelerate_distance_queries();
   std::vector<Vector3> face_normal(mesh.number_of_faces());
   for (auto f : mesh.faces()) {
     const auto n = PMP::compute_face_normal(f, mesh);
@@ -58,7 +62,8 @@ std::vector<Vector3> offset_surface(const Triangle_mesh& mesh, const pmorph_test
   const double tolerance = 1e-9 * s;
   auto keep = [&](const Vector3& f, const Vector3& u) {
     const Vector3 q = f + s * u;
-    if (std::abs(std::abs(reference.signed_distance(q)) - s) < tolerance) out.push_back(q);
+    if (std::abs(std::sqrt(tree.squared_distance(Reference::K::Point_3(q.x(), q.y(), q.z()))) - s) < tolerance)
+      out.push_back(q);
   };
   // Faces: a barycentric grid, offset along the face normal (its interior points have no other direction).
   for (auto f : mesh.faces()) {
@@ -148,7 +153,7 @@ int main(int argc, char** argv) {
       std::printf("| %s | failed: %s |\n", to_string(operation).c_str(), report.message.c_str());
       continue;
     }
-    const std::vector<Vector3> boundary = offset_surface(mesh, reference, s, closing ? 1 : -1, delta);
+    const std::vector<Vector3> boundary = offset_surface(mesh, s, closing ? 1 : -1, delta);
     const internal::Neighbor_search near_boundary(boundary);
     std::vector<double> errors;
     for (const Vector3& x : result.cloud.points) {

@@ -1,8 +1,9 @@
 // Dilation / erosion benchmark: accuracy against the exact mesh offset (fandisk), coverage, and the
 // throughput of the morphological projection P_SE (the paper's Table 1 measure) with 1 and 2 threads.
-//   ./build/benchmark/bench_morphology [accuracy|throughput|all]
+//   ./build/benchmark/bench_morphology [accuracy|throughput|table1|all|sphere]
 #include <pmorph/io/read_triangle_mesh.h>
 #include <pmorph/internal/neighbor_search.h>
+#include <pmorph/internal/spatial_order.h>
 #include <pmorph/morphology/morphology_sampling.h>
 #include <pmorph/sampling/mesh_sampling.h>
 
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <random>
@@ -42,10 +44,12 @@ void accuracy() {
               input.size());
   std::printf("| operation | points | RMS | p99 | max | coverage p99 / spacing | coverage max / spacing | P_SE | wall s | CPU s | P_SE per CPU-s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const bool closest : {true, false})
   for (Morphology_side side : {Morphology_side::dilation, Morphology_side::erosion}) {
     const double offset = side == Morphology_side::dilation ? s : -s;
     Morphology_sampling_parameters p;
     p.spacing = h;
+    p.projection.closest_sample_ball = closest;
     Oriented_point_cloud out;
     const auto t0 = Clock::now();
     const std::clock_t c0 = std::clock();
@@ -63,7 +67,8 @@ void accuracy() {
     const internal::Neighbor_search search(out.points);
     std::vector<double> coverage;
     for (const Vector3& r : ref) coverage.push_back((search.point(search.nearest(r)) - r).norm() / h);
-    std::printf("| %s | %zu | %.2e | %.2e | %.2e | %.2f | %.2f | %zu | %.1f | %.1f | %.0f |\n", to_string(side).c_str(),
+    std::printf("| %s, %s | %zu | %.2e | %.2e | %.2e | %.2f | %.2f | %zu | %.1f | %.1f | %.0f |\n", to_string(side).c_str(),
+                closest ? "closest sample" : "mean shift",
                 out.size(), std::sqrt(sum / double(errors.size())), percentile(errors, 0.99), percentile(errors, 1.0),
                 percentile(coverage, 0.99), percentile(coverage, 1.0), rep.number_of_projections, seconds, cpu,
                 double(rep.number_of_projections) / cpu);
@@ -73,74 +78,191 @@ void accuracy() {
               "coverage p99 <= 1.5)\n\n");
 }
 
-// P_SE throughput: single projections project(x) at points scattered around the surface (offsets uniform in
-// [-2 s, 2 s] along the normal), as Table 1 counts them.
-template <typename Element>
-void throughput_row(const std::string& model, const Point_set_surface& surface, const Element& element,
-                    const std::string& element_name, std::size_t queries) {
-  const Morphological_projector<Element> projector(surface, element, Morphology_side::dilation);
-  const Oriented_point_cloud& samples = surface.samples();
+// A sampling of `mesh` with about `target` points: the spacing is calibrated on a coarse sampling
+// (the count of a Poisson-disk sampling scales as 1 / spacing^2).
+Oriented_point_cloud sample_to_count(const Triangle_mesh& mesh, std::size_t target) {
+  Mesh_sampling_options options;
+  options.spacing_fraction = 0.01;
+  const std::size_t n0 = sample_triangle_mesh(mesh, options).size();
+  options.spacing_fraction = 0.01 * std::sqrt(double(n0) / double(target));
+  return sample_triangle_mesh(mesh, options);
+}
+
+// The octahedron as a point-sampled element: its 8 faces, 91 samples each, exact face normals.
+Oriented_point_cloud sampled_octahedron() {
+  Oriented_point_cloud octa;
+  for (int sx = -1; sx <= 1; sx += 2)
+    for (int sy = -1; sy <= 1; sy += 2)
+      for (int sz = -1; sz <= 1; sz += 2) {
+        const Vector3 v0(sx, 0, 0), v1(0, sy, 0), v2(0, 0, sz);
+        const Vector3 n = Vector3(sx, sy, sz).normalized();
+        for (int i = 0; i <= 12; ++i)
+          for (int j = 0; i + j <= 12; ++j) octa.push_back(v0 + (v1 - v0) * i / 12.0 + (v2 - v0) * j / 12.0, n);
+      }
+  return octa;
+}
+
+struct Timing {
+  double wall = 0, cpu = 0;
+};
+
+// Runs body(i) for i in [0, n) on `threads` threads; wall-clock and process CPU time.
+template <typename F>
+Timing timed(std::size_t n, int threads, F&& body) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  const auto t0 = Clock::now();
+  const std::clock_t c0 = std::clock();
+  internal::parallel_for_each_index<CGAL::Parallel_tag>(n, body);
+  return {std::chrono::duration<double>(Clock::now() - t0).count(), double(std::clock() - c0) / CLOCKS_PER_SEC};
+}
+
+// The two query sets of Table 1's measure: the dilation's dense seeds p_i + b*(n_i) (what the sampler
+// projects first) and points offset uniformly in [-2 s, 2 s] along the normal of random samples. Both are
+// put in Morton order (as project_points does for the PSS): a batch is processed along the surface.
+struct Query_sets {
+  std::vector<Vector3> seeds, offsets, offsets_unsorted;
+};
+
+Query_sets make_queries(const Oriented_point_cloud& samples, double s, std::size_t n) {
+  Query_sets q;
   std::mt19937_64 rng(1);
   std::uniform_int_distribution<std::size_t> pick(0, samples.size() - 1);
   std::uniform_real_distribution<double> offset(-2, 2);
-  std::vector<Vector3> x(queries);
-  for (Vector3& q : x) {
-    const std::size_t i = pick(rng);
-    q = samples.points[i] + offset(rng) * element.scale() * samples.normals[i];
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = pick(rng), j = pick(rng);
+    q.seeds.push_back(samples.points[i] + s * samples.normals[i].normalized());
+    q.offsets_unsorted.push_back(samples.points[j] + offset(rng) * s * samples.normals[j].normalized());
   }
-  std::vector<Vector3> out(queries);
-  for (int threads : {1, 2}) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-    const auto t0 = Clock::now();
-    const std::clock_t c0 = std::clock();
-    internal::parallel_for_each_index<CGAL::Parallel_tag>(queries, [&](std::size_t i) { out[i] = projector.project(x[i]).point; });
-    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-    std::printf("| %s | %zu | %s | %d | %.0f | %.0f | %.0f |\n", model.c_str(), samples.size(), element_name.c_str(),
-                threads, double(queries) / seconds, double(queries) / cpu, double(queries) / cpu * threads);
-    std::fflush(stdout);
+  auto sorted = [&](const std::vector<Vector3>& v) {
+    std::vector<Vector3> out;
+    for (std::size_t k : internal::spatial_order(v, s)) out.push_back(v[k]);
+    return out;
+  };
+  q.offsets = sorted(q.offsets_unsorted);
+  q.seeds = sorted(q.seeds);
+  return q;
+}
+
+void print_rate(const std::string& model, std::size_t points, const std::string& element, const std::string& queries,
+                int threads, std::size_t n, const Timing& t, double anchor_cpu_rate) {
+  const double cpu_rate = double(n) / t.cpu;
+  std::printf("| %s | %zu | %s | %s | %d | %.3g | %.3g | %s |\n", model.c_str(), points, element.c_str(),
+              queries.c_str(), threads, double(n) / t.wall, cpu_rate,
+              anchor_cpu_rate > 0 ? (std::to_string(int(std::lround(cpu_rate / anchor_cpu_rate))) + "x").c_str() : "");
+  std::fflush(stdout);
+}
+
+// P_SE rate (project(x): one fit + shift + projection) for one element on both query sets, 1 and 2
+// threads; `reference_cpu_rate` (per query set) gives the ratio column.
+template <typename Element>
+std::vector<double> throughput_rows(const std::string& model, const Point_set_surface& surface, const Element& element,
+                                    const std::string& name, const Query_sets& q, std::size_t n,
+                                    const Morphological_projection_parameters& parameters,
+                                    const std::vector<double>& reference_cpu_rate = {}, bool with_unsorted = false) {
+  const auto t0 = Clock::now();
+  const Morphological_projector<Element> projector(surface, element, Morphology_side::dilation, parameters);
+  const double setup = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::vector<double> rates;
+  std::vector<Vector3> out(n);
+  struct Set {
+    const char* label;
+    const std::vector<Vector3>* queries;
+  };
+  std::vector<Set> sets = {{"seeds p+s n", &q.seeds}, {"offsets +-2s", &q.offsets}};
+  if (with_unsorted) sets.push_back({"offsets +-2s, random order", &q.offsets_unsorted});
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const std::vector<Vector3>& x = *sets[k].queries;
+    const std::size_t m = std::min(n, x.size());
+    double cpu_rate = 0;
+    for (int threads : {1, 2}) {
+      const Timing t = timed(m, threads, [&](std::size_t i) { out[i] = projector.project(x[i]).point; });
+      print_rate(model, surface.samples().size(), name, sets[k].label, threads, m, t,
+                 k < reference_cpu_rate.size() ? reference_cpu_rate[k] : 0);
+      if (threads == 1) cpu_rate = double(m) / t.cpu;
+    }
+    rates.push_back(cpu_rate);
   }
+  std::printf("|  |  | (%s: projector set-up %.2f s wall) |  |  |  |  |  |\n", name.c_str(), setup);
+  return rates;
+}
+
+const char* rate_header =
+    "| model | points | element | queries | threads | P_SE/s (wall) | P_SE per CPU-second | CPU rate / mean shift |\n"
+    "|---|---|---|---|---|---|---|---|\n";
+
+// Only the sphere's closest-sample path (for profiling and quick re-measurements).
+void throughput_sphere() {
+  std::printf("%s", rate_header);
+  const Triangle_mesh mesh = read_triangle_mesh(data("meshes/fandisk.off"));
+  const Oriented_point_cloud input = sample_to_count(mesh, 1200000);
+  const auto surface = make_point_set_surface(Surface_kind::apss, input, Pss_parameters());
+  const double s = 0.03 * pmorph_test::Mesh_offset_reference(mesh).diagonal();
+  const Query_sets q = make_queries(input, s, 1000000);
+  for (int repeat = 0; repeat < 3; ++repeat)
+    throughput_rows("fandisk", *surface, Ball_element(s), "sphere, closest sample", q, 1000000, {});
 }
 
 void throughput() {
-  std::printf("## Throughput of the morphological projection P_SE (project(x): fit + shift + projection)\n\n");
-  // The machine is shared: wall-clock rates depend on the load, CPU-time rates (per CPU-second, and that
-  // times the thread count: the rate with the threads' cores to ourselves) much less.
-  std::printf("| model | points | element | threads | P_SE/s (wall) | P_SE per CPU-second | x threads |\n"
-              "|---|---|---|---|---|---|---|\n");
+  std::printf("## Throughput of the morphological projection P_SE on a 1.2M-point fandisk (s = 3 %%)\n\n");
+  std::printf("%s", rate_header);
+  const Triangle_mesh mesh = read_triangle_mesh(data("meshes/fandisk.off"));
+  const Oriented_point_cloud input = sample_to_count(mesh, 1200000);
+  const auto surface = make_point_set_surface(Surface_kind::apss, input, Pss_parameters());
+  const pmorph_test::Mesh_offset_reference reference(mesh);
+  const double s = 0.03 * reference.diagonal();
+  const Query_sets q = make_queries(input, s, 1000000);
+  Morphological_projection_parameters mean_shift;
+  mean_shift.closest_sample_ball = false;
+  const std::vector<double> anchor =
+      throughput_rows("fandisk", *surface, Ball_element(s), "sphere, mean shift (Eq. 10)", q, 40000, mean_shift);
+  throughput_rows("fandisk", *surface, Ball_element(s), "sphere, closest sample", q, 1000000, {}, anchor, true);
+  throughput_rows("fandisk", *surface, Cube_element(s), "cube", q, 20000, {}, anchor);
+  throughput_rows("fandisk", *surface, Point_sampled_element(sampled_octahedron(), s), "points (octahedron, 728)", q,
+                  2000, {}, anchor);
+
+  // P^inf as the sampler runs it (iterations + polish on the PSS), on the seeds.
+  std::printf("\n### Converged projections P^inf (project_converged) of the seeds, same input\n\n");
+  std::printf("| element | threads | P^inf/s (wall) | P^inf per CPU-second | P_SE per P^inf | converged |\n|---|---|---|---|---|---|\n");
+  for (const bool closest : {false, true}) {
+    Morphological_projection_parameters p;
+    p.closest_sample_ball = closest;
+    const Morphological_projector<Ball_element> projector(*surface, Ball_element(s), Morphology_side::dilation, p);
+    const std::size_t n = closest ? 100000 : 10000;
+    std::vector<Morphological_projection> r(n);
+    for (int threads : {1, 2}) {
+      const Timing t = timed(n, threads, [&](std::size_t i) { r[i] = projector.project_converged(q.seeds[i]); });
+      std::size_t pse = 0, ok = 0;
+      for (const auto& x : r) pse += std::size_t(x.projections), ok += x.status == Morphological_projection_status::converged;
+      std::printf("| sphere, %s | %d | %.3g | %.3g | %.2f | %.2f %% |\n", closest ? "closest sample" : "mean shift",
+                  threads, double(n) / t.wall, double(n) / t.cpu, double(pse) / double(n), 100.0 * double(ok) / double(n));
+      std::fflush(stdout);
+    }
+  }
+  std::printf("\n");
+}
+
+// The paper's Table 1 on CGAL data models sampled to its sizes (75k ... 1.2M points), s = 3 % of the
+// diagonal, queries: the dilation's seeds.
+void table1() {
+  std::printf("## Table 1 on CGAL data models (s = 3 %% of the diagonal)\n\n%s", rate_header);
   struct Model {
     const char* file;
-    double spacing_fraction;
+    std::size_t points;
   };
-  for (const Model& m : {Model{"meshes/fandisk.off", 0.0032}, Model{"meshes/fandisk.off", 0.001}}) {
+  for (const Model& m : {Model{"meshes/hand.off", 75000}, Model{"meshes/man.off", 79000},
+                         Model{"meshes/armadillo.off", 255000}, Model{"meshes/elephant.off", 400000},
+                         Model{"meshes/bunny00.off", 880000}, Model{"meshes/lion.off", 1100000},
+                         Model{"meshes/fandisk.off", 1200000}}) {
     const Triangle_mesh mesh = read_triangle_mesh(data(m.file));
-    Mesh_sampling_options options;
-    options.spacing_fraction = m.spacing_fraction;
-    const Oriented_point_cloud input = sample_triangle_mesh(mesh, options);
+    const Oriented_point_cloud input = sample_to_count(mesh, m.points);
     const auto surface = make_point_set_surface(Surface_kind::apss, input, Pss_parameters());
     const pmorph_test::Mesh_offset_reference reference(mesh);
     const double s = 0.03 * reference.diagonal();
-    throughput_row(m.file, *surface, Ball_element(s), "sphere", 200000);
-    throughput_row(m.file, *surface, Cube_element(s), "cube", 50000);
-    Oriented_point_cloud octa;  // a sampled octahedron as the point-sampled element
-    for (int a = 0; a < 3; ++a)
-      for (int sa = -1; sa <= 1; sa += 2)
-        for (int i = 0; i <= 12; ++i)
-          for (int j = 0; i + j <= 12; ++j) {
-            Vector3 p = Vector3::Zero();
-            p[a] = sa;
-            Vector3 q = Vector3::Zero(), r = Vector3::Zero();
-            q[(a + 1) % 3] = 1, r[(a + 2) % 3] = 1;
-            for (int sq = -1; sq <= 1; sq += 2)
-              for (int sr = -1; sr <= 1; sr += 2) {
-                const Vector3 v0 = p, v1 = sq * q, v2 = sr * r;
-                const Vector3 n = Vector3(sa * (a == 0) + sq * ((a + 1) % 3 == 0) + sr * ((a + 2) % 3 == 0),
-                                          sa * (a == 1) + sq * ((a + 1) % 3 == 1) + sr * ((a + 2) % 3 == 1),
-                                          sa * (a == 2) + sq * ((a + 1) % 3 == 2) + sr * ((a + 2) % 3 == 2)).normalized();
-                if (a == 0) octa.push_back(v0 + (v1 - v0) * i / 12.0 + (v2 - v0) * j / 12.0, n);
-              }
-          }
-    throughput_row(m.file, *surface, Point_sampled_element(octa, s), "points (octahedron, " + std::to_string(octa.size()) + " samples)", 5000);
+    const Query_sets q = make_queries(input, s, 300000);
+    const std::string name = std::string(m.file).substr(7);
+    throughput_rows(name, *surface, Ball_element(s), "sphere", q, 300000, {});
+    throughput_rows(name, *surface, Cube_element(s), "cube", q, 10000, {});
+    throughput_rows(name, *surface, Point_sampled_element(sampled_octahedron(), s), "points (octahedron)", q, 1000, {});
   }
   std::printf("\n");
 }
@@ -151,5 +273,7 @@ int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "all";
   if (what == "accuracy" || what == "all") accuracy();
   if (what == "throughput" || what == "all") throughput();
+  if (what == "table1" || what == "all") table1();
+  if (what == "sphere") throughput_sphere();
   return 0;
 }

@@ -4,6 +4,7 @@
 #define PMORPH_MORPHOLOGY_MORPHOLOGICAL_PROJECTION_H
 
 #include <pmorph/internal/neighbor_search.h>
+#include <pmorph/morphology/internal/closest_sample.h>
 #include <pmorph/point_cloud.h>
 #include <pmorph/pss/point_set_surface.h>
 #include <pmorph/structuring_element/structuring_element.h>
@@ -65,6 +66,10 @@ struct Morphological_projection_parameters {
   /// Project the converged centres onto the point set surface (the constraint I(c) = 0 of Eq. 9; the
   /// mean of the samples lies off a curved surface by about curvature x sigma^2).
   bool snap_to_surface = true;
+  /// Euclidean balls only: fit the element exactly instead of by mean shift. For B_c(x) = |x - c| - s the
+  /// minimiser of Eq. 9 over the samples is the nearest sample to x at any distance, found by a kd-tree;
+  /// false runs the paper's mean shift as for every other element (kept for comparison).
+  bool closest_sample_ball = true;
 };
 
 /// \ingroup PkgPmorphMorphology
@@ -102,6 +107,7 @@ class Morphological_projector {
   double mean_sample_spacing() const { return spacing_; }
   double tolerance() const { return tol_; }
   std::size_t number_of_samples() const { return points_.size(); }
+  /// Size of the coarse subsample seeding the mean shift (0 for the ball's exact fit, which needs none).
   std::size_t number_of_coarse_samples() const { return coarse_points_.size(); }
 
  private:
@@ -114,6 +120,8 @@ class Morphological_projector {
   int global_seeds(const Vector3& x, Vector3* seeds, int max_seeds) const;
   bool mean_shift(const Vector3& x, Vector3 c, Morphological_mode& mode) const;
   void fit(const Vector3& x, const Vector3* seeds, int n_seeds, Fit& fit) const;
+  void closest_sample_fit(const Vector3& x, Fit& fit) const;
+  std::size_t nearest_sample(const Vector3& x) const;
   bool inside(const Vector3& x, const Morphological_mode& mode) const;
   Vector3 step(const Vector3& x, const Fit& fit) const;
   double coarse_minimum(const Vector3& x, Vector3* argmin) const;
@@ -134,6 +142,7 @@ class Morphological_projector {
   internal::Neighbor_search fine_;
   std::vector<Vector3> coarse_points_;
   internal::Neighbor_search coarse_;
+  internal::Closest_sample_search closest_;  // built for the ball's exact fit only
   double sigma_ = 0, inv_sigma2_ = 0, inv_sigma_b2_ = 0, coarse_radius_ = 0, tol_ = 0, gamma_ = 0;
   double spacing_ = 0, support_ = 0, separation_ = 0, margin_ = 0, search_ratio_ = 1;
 };

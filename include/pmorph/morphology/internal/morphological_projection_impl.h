@@ -104,12 +104,19 @@ void Morphological_projector<E>::init(const Oriented_point_cloud& samples,
   // We chose a value kernel half as wide as the spatial one: the modes are the same, the mean shift
   // contracts about five times faster than with equal widths (the paper's Eq. 10 uses one sigma for both).
   inv_sigma_b2_ = 4 * inv_sigma2_;
-  fine_ = internal::Neighbor_search(points_, sigma_);
   tol_ = params_.tolerance > 0 ? params_.tolerance : 1e-5 * element_.scale();
   gamma_ = element_.minimum();
   support_ = surface_ ? surface_->support() : 0;
   separation_ = 2 * sigma_;
   search_ratio_ = element_.bounding_radius() / element_.inner_radius();
+  if constexpr (E::is_euclidean_ball) {
+    // The exact fit needs neither the mean shift's grid nor the coarse seeds.
+    if (params_.closest_sample_ball) {
+      closest_ = internal::Closest_sample_search(points_);
+      return;
+    }
+  }
+  fine_ = internal::Neighbor_search(points_, sigma_);
 
   // Sec. 4: a Poisson-disk subsample at a fifth of the element scale, in a grid of cell = scale.
   coarse_radius_ = params_.coarse_radius > 0 ? params_.coarse_radius : element_.scale() / 5;
@@ -121,6 +128,31 @@ void Morphological_projector<E>::init(const Oriented_point_cloud& samples,
   // best are still candidates for the second seed.
   margin_ = element_.max_gradient_norm() * coarse_radius_;
   separation_ = std::max(separation_, coarse_radius_ * 1.5);
+}
+
+template <typename E>
+std::size_t Morphological_projector<E>::nearest_sample(const Vector3& x) const {
+  return closest_.empty() ? fine_.nearest(x) : closest_.nearest(x);
+}
+
+// The ball's exact fit: B_p(x) = |x - p| - s is lowest at the nearest sample, which is the mode Eq. 10
+// converges to as sigma -> 0, without its bias (the weighted mean of the samples lies off a curved
+// surface). One mode; a second part of the surface at the same distance (a crease of the result) is
+// found by the polish of project_converged().
+template <typename E>
+void Morphological_projector<E>::closest_sample_fit(const Vector3& x, Fit& f) const {
+  // Consecutive queries of a batch are usually close (the sampler's and project_points' orders): the last
+  // answer of this thread bounds the search. The answer does not depend on the hint (determinism).
+  thread_local std::size_t last = 0;
+  const std::size_t i = closest_.nearest(x, last);
+  last = i;
+  Morphological_mode& m = f.modes[0];
+  m.center = points_[i];
+  m.normal = normals_[i];
+  m.value = element_.value_at(m.center, x);
+  m.best_sample = i;
+  f.n = 1;
+  f.best = 0;
 }
 
 template <typename E>
@@ -184,13 +216,22 @@ double Morphological_projector<E>::unrepresented_minimum(const Vector3& x, const
                                                          std::size_t& arg) const {
   double best = std::numeric_limits<double>::infinity();
   const double sigma2 = sigma_ * sigma_;
-  fine_.for_each_in_ball(x, search_ratio_ * (threshold - gamma_), [&](std::size_t i, double) {
+  auto visit = [&](std::size_t i) {
     const double v = element_.value_at(points_[i], x);
     if (!(v < threshold) || !(v < best)) return;
     for (int j = 0; j < f.n; ++j)
       if ((f.modes[j].center - points_[i]).squaredNorm() < sigma2) return;
     best = v, arg = i;
-  });
+  };
+  const double radius = search_ratio_ * (threshold - gamma_);
+  if (closest_.empty()) {
+    fine_.for_each_in_ball(x, radius, [&](std::size_t i, double) { visit(i); });
+  } else {
+    // The ball reaches one element radius from x: the kd-tree skips the empty cells the grid would scan.
+    thread_local std::vector<std::size_t> found;
+    closest_.in_ball(x, radius, found);
+    for (std::size_t i : found) visit(i);  // increasing index: the same winner as the grid's scan
+  }
   return best;
 }
 
@@ -201,7 +242,7 @@ double Morphological_projector<E>::unrepresented_minimum(const Vector3& x, const
 // at the element's distance from its edge); the mean normal of both faces decides it.
 template <typename E>
 bool Morphological_projector<E>::behind_nearest_sample(const Vector3& x) const {
-  const std::size_t i = fine_.nearest(x);
+  const std::size_t i = nearest_sample(x);
   Vector3 normal = Vector3::Zero();
   fine_.for_each_in_ball(points_[i], sigma_, [&](std::size_t j, double) { normal += normals_[j]; });
   return (x - points_[i]).dot(normal) < 0;
@@ -262,6 +303,10 @@ bool Morphological_projector<E>::mean_shift(const Vector3& x, Vector3 c, Morphol
 
 template <typename E>
 void Morphological_projector<E>::fit(const Vector3& x, const Vector3* seeds, int n_seeds, Fit& f) const {
+  if (!closest_.empty()) {
+    closest_sample_fit(x, f);
+    return;
+  }
   f.n = 0;
   f.best = -1;
   for (int s = 0; s < n_seeds; ++s) {
@@ -344,8 +389,10 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
     const Vector3 sample = points_[m.best_sample];
     value = element_.value_at(sample, x);
     c = sample, n = normals_[m.best_sample];
-    for (const Vector3& start : {m.center, sample}) {
-      const Surface_projection sp = surface_->project(start);
+    const int starts = m.center == sample ? 1 : 2;  // the ball's exact fit is the sample itself
+    const Vector3 start_points[2] = {m.center, sample};
+    for (int k = 0; k < starts; ++k) {
+      const Surface_projection sp = surface_->project(start_points[k]);
       if (sp.status != Projection_status::converged) continue;
       const double v = element_.value_at(sp.point, x);
       if (v < value && v >= floor) value = v, c = sp.point, n = sign_ * sp.normal;
@@ -438,7 +485,7 @@ template <typename E>
 Morphological_projection Morphological_projector<E>::project(const Vector3& x) const {
   Morphological_projection r;
   Vector3 seeds[Morphological_projection::max_modes];
-  const int n = global_seeds(x, seeds, params_.number_of_seeds);
+  const int n = closest_.empty() ? global_seeds(x, seeds, params_.number_of_seeds) : 0;
   Fit f;
   fit(x, seeds, n, f);
   r.projections = 1;
@@ -460,7 +507,7 @@ template <typename E>
 Morphological_projection Morphological_projector<E>::project_converged(const Vector3& x0) const {
   Morphological_projection r;
   Vector3 seeds[Morphological_projection::max_modes];
-  int n_seeds = global_seeds(x0, seeds, params_.number_of_seeds);
+  int n_seeds = closest_.empty() ? global_seeds(x0, seeds, params_.number_of_seeds) : 0;
   Vector3 x = x0;
   Fit f;
   bool converged = false;
@@ -479,6 +526,10 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
     // Warm start: the next fit starts from this one's modes.
     n_seeds = f.n;
     for (int j = 0; j < f.n; ++j) seeds[j] = f.modes[j].center;
+    if (moved < tol_ && !closest_.empty()) {
+      converged = true;  // the exact fit is global already
+      break;
+    }
     if (moved < tol_) {
       // A fresh global search must not find an element reaching closer than the fitted one; otherwise
       // the warm start lost the global minimiser (Eq. 11): restart from fresh seeds (once).

@@ -9,7 +9,8 @@
 
 namespace pmorph::internal {
 
-/// A model only defines `Pss_step fit(const Vector3& x) const` (the primitive fitted at x); value, gradient
+/// A model only defines `Pss_step fit(const Pss_neighborhood& nb, const Vector3& x) const` (the primitive
+/// fitted at x to the samples of nb, which holds every sample in reach of x); value, gradient
 /// and the iterated projection follow from it the same way for every model. CRTP rather than a virtual fit,
 /// so the projection loop calls the model's fit directly. Each model's translation unit instantiates it
 /// explicitly (its header declares the instantiation extern), keeping the loops compiled once.
@@ -35,7 +36,7 @@ class Fitted_surface : public Point_set_surface {
 
  private:
   auto fitter() const {
-    return [this](const Vector3& y) { return static_cast<const Model&>(*this).fit(y); };
+    return [this](const Pss_neighborhood& nb, const Vector3& y) { return static_cast<const Model&>(*this).fit(nb, y); };
   }
 };
 

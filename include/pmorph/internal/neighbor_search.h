@@ -52,6 +52,12 @@ class Neighbor_search {
   /// slot order read it contiguously with the points, which matters for cache misses on large clouds.
   template <typename F>
   void for_each_slot_in_ball(const Vector3& center, double radius, F&& f) const;  // f(slot, squared_distance)
+  /// Calls f(std::size_t begin, std::size_t end) for runs of consecutive slots that together hold every point
+  /// with |p - center| <= radius, and some points a little farther (the rows of cells the ball crosses,
+  /// trimmed to its chord), in increasing slot order. For callers that test the points themselves without a
+  /// branch per point (see Pss_neighborhood::gather).
+  template <typename F>
+  void for_each_run_in_ball(const Vector3& center, double radius, F&& f) const;
   std::size_t slot_of(std::size_t index) const { return slot_of_[index]; }
   std::size_t index_of_slot(std::size_t slot) const { return index_[slot]; }
   const Vector3& slot_point(std::size_t slot) const { return points_[slot]; }
@@ -83,10 +89,20 @@ void Neighbor_search::for_each_in_ball(const Vector3& center, double radius, F&&
 
 template <typename F>
 void Neighbor_search::for_each_slot_in_ball(const Vector3& center, double radius, F&& f) const {
-  if (points_.empty() || !(radius >= 0)) return;
   const double r2 = radius * radius;
+  for_each_run_in_ball(center, radius, [&](std::size_t b, std::size_t e) {
+    for (std::size_t s = b; s < e; ++s) {
+      const double d2 = (points_[s] - center).squaredNorm();
+      if (d2 <= r2) f(s, d2);
+    }
+  });
+}
+
+template <typename F>
+void Neighbor_search::for_each_run_in_ball(const Vector3& center, double radius, F&& f) const {
+  if (points_.empty() || !(radius >= 0)) return;
   // Cells are selected with a slightly widened radius so that rounding in the cell coordinates never
-  // drops a point; the final test is exact.
+  // drops a point; the callers' final test is exact.
   const double rw = radius * (1 + 1e-12) + slack_;
   const double rw2 = rw * rw;
   const Vector3 c = center - origin_;
@@ -113,10 +129,7 @@ void Neighbor_search::for_each_slot_in_ball(const Vector3& center, double radius
       if (x0 > x1) continue;
       const auto row = std::size_t((iz * ny + iy) * nx);
       const std::uint32_t b = cell_start_[row + std::size_t(x0)], e = cell_start_[row + std::size_t(x1) + 1];
-      for (std::uint32_t s = b; s < e; ++s) {
-        const double d2 = (points_[s] - center).squaredNorm();
-        if (d2 <= r2) f(std::size_t(s), d2);
-      }
+      if (b < e) f(std::size_t(b), std::size_t(e));
     }
   }
 }

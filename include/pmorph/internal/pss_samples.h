@@ -6,8 +6,11 @@
 #include <pmorph/internal/neighbor_search.h>
 #include <pmorph/pss/point_set_surface.h>
 
+#include <Eigen/Core>
+
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace pmorph::internal {
@@ -56,6 +59,12 @@ class Pss_samples {
       });
     }
   }
+  /// The largest kernel support of any sample: a ball of this radius around x holds every sample whose
+  /// kernel reaches x.
+  double reach() const { return inv_radius2_.empty() ? support_ : max_radius_; }
+  double inv_support2() const { return inv_support2_; }
+  double inv_radius2(std::size_t slot) const { return inv_radius2_[slot]; }
+  const Neighbor_search& grid() const { return grid_; }
   const Vector3& normal(std::size_t slot) const { return normals_[slot]; }
   const Vector3& slot_point(std::size_t slot) const { return grid_.slot_point(slot); }
   /// Support of the sample in `slot`.
@@ -83,6 +92,94 @@ class Pss_samples {
   double support_ = 0, inv_support2_ = 0, max_radius_ = 0;
 };
 
+using Array4 = Eigen::Array<double, 4, 1>;
+
+/// Four candidates of a Pss_neighborhood seen from an evaluation point x.
+struct Neighbor_batch {
+  Array4 qx, qy, qz;  ///< p - x
+  Array4 nx, ny, nz;  ///< unit normal (0 on padding)
+  Array4 phi, dphi;   ///< kernel at x (see kernel()): 0 beyond the sample's support and on padding
+  Array4 radius;      ///< the sample's support
+};
+
+/// The samples within `reach` of a centre c, copied out of the grid in structure-of-arrays form (offsets
+/// p - c, normals, supports), padded to a multiple of four. One projection fits several times at points
+/// that move much less than the support: gathering a slightly larger ball once and re-weighting it is
+/// cheaper than walking the grid at every fit, and the fits then run on short contiguous arrays four
+/// samples at a time. Offsets are taken in double from the centre (large coordinates cancel there, once)
+/// and the evaluation point's offset from it is subtracted next, so the fit frame is still centred on x.
+///
+/// The set is exact, not approximate: covers(x) says when every sample whose kernel reaches x is in it,
+/// and candidates beyond the kernel get weight exactly 0, so a fit on it equals a fit on a fresh query up to
+/// the order of the sums.
+class Pss_neighborhood {
+ public:
+  void gather(const Pss_samples& samples, const Vector3& centre, double reach);
+  /// True when B(x, samples.reach()) lies inside the gathered ball.
+  bool covers(const Vector3& x) const {
+    return gathered_ && (x - centre_).norm() + kernel_reach_ <= reach_ * (1 - 1e-12);
+  }
+  /// Calls f(const Neighbor_batch&) for each group of four candidates, seen from x.
+  template <typename F>
+  void for_each_batch(const Vector3& x, F&& f) const {
+    if (per_point_)
+      batches<true>(x, f);
+    else
+      batches<false>(x, f);
+  }
+  bool empty() const { return count_ == 0; }
+  std::size_t size() const { return count_; }
+  bool per_point_radii() const { return per_point_; }
+  /// Forgets the set (the next covers() is false), e.g. between surfaces.
+  void clear() { gathered_ = false; }
+
+ private:
+  template <bool PerPoint, typename F>
+  void batches(const Vector3& x, F& f) const {
+    const Vector3 d = x - centre_;
+    const std::size_t n = padded_;
+    Neighbor_batch b;
+    for (std::size_t i = 0; i < n; i += 4) {
+      b.qx = Eigen::Map<const Array4>(ox_.data() + i) - d.x();
+      b.qy = Eigen::Map<const Array4>(oy_.data() + i) - d.y();
+      b.qz = Eigen::Map<const Array4>(oz_.data() + i) - d.z();
+      b.nx = Eigen::Map<const Array4>(nx_.data() + i);
+      b.ny = Eigen::Map<const Array4>(ny_.data() + i);
+      b.nz = Eigen::Map<const Array4>(nz_.data() + i);
+      const Array4 d2 = b.qx * b.qx + b.qy * b.qy + b.qz * b.qz;
+      if constexpr (PerPoint) {
+        const Array4 inv_r2 = Eigen::Map<const Array4>(inv_r2_.data() + i);
+        const Array4 t = (1 - d2 * inv_r2).max(0.0);
+        const Array4 t3 = t * t * t;
+        b.phi = t3 * t;
+        b.dphi = -8 * inv_r2 * t3;
+        b.radius = Eigen::Map<const Array4>(radius_.data() + i);
+      } else {
+        const Array4 t = (1 - d2 * inv_h2_).max(0.0);
+        const Array4 t3 = t * t * t;
+        b.phi = t3 * t;
+        b.dphi = (-8 * inv_h2_) * t3;
+        b.radius = Array4::Constant(support_);
+      }
+      f(b);
+    }
+  }
+
+  Vector3 centre_ = Vector3::Zero();
+  double reach_ = 0, kernel_reach_ = 0, support_ = 0, inv_h2_ = 0;
+  bool per_point_ = false, gathered_ = false;
+  std::size_t count_ = 0, padded_ = 0;
+  // Columns, sized to a capacity (count_ and padded_ say how much is used).
+  std::vector<double> ox_, oy_, oz_, nx_, ny_, nz_, inv_r2_, radius_;
+};
+
+/// A per-thread neighbourhood buffer (no allocation once warm).
+Pss_neighborhood& thread_neighborhood();
+
+/// A projection gathers its neighbourhood with this margin (a fraction of the kernel reach) and re-gathers
+/// only when the iterate leaves it. Measured on bench_pss's input (see benchmark/README.md).
+constexpr double neighborhood_margin = 0.5;
+
 /// A fit at x: the implicit value and gradient there, and one projection step: x - distance * direction is
 /// the projection onto the primitive fitted at x, whose normal there is `normal`.
 struct Pss_step {
@@ -105,6 +202,9 @@ struct Pss_step {
 /// weights; the primitive fitted to them can pass through x, which is then a (spurious) stationary point
 /// far off the surface, and elsewhere there the iteration converges slowly. On the benchmark input (queries
 /// 0.01 off a sphere, support 0.011) this is the difference between a few % and no stray projection.
+///
+/// The fits read a Pss_neighborhood gathered around the starting point with a margin, re-gathered only when
+/// the iterate leaves it (see Pss_neighborhood).
 template <typename StepFunction>
 Surface_projection iterate_projection(const Pss_samples& samples, const Vector3& x0, StepFunction&& step) {
   const Pss_parameters& parameters = samples.parameters();
@@ -117,9 +217,12 @@ Surface_projection iterate_projection(const Pss_samples& samples, const Vector3&
   }
   const Vector3& n = samples.normal(nearest);
   Vector3 x = x0 - (x0 - samples.slot_point(nearest)).dot(n) * n;
+  Pss_neighborhood& nb = thread_neighborhood();
+  nb.clear();
   const int budget = parameters.max_iterations > 0 ? parameters.max_iterations : 1;
   for (int it = 1; it <= budget; ++it) {
-    const Pss_step s = step(x);
+    if (!nb.covers(x)) nb.gather(samples, x, (1 + neighborhood_margin) * samples.reach());
+    const Pss_step s = step(nb, x);
     result.iterations = it;
     if (!s.defined) {  // the iterate left the data, or a degenerate fit
       result.status = Projection_status::unstable;
@@ -140,7 +243,9 @@ Surface_projection iterate_projection(const Pss_samples& samples, const Vector3&
 /// value and gradient from a fit, or from the nearest sample's plane where the fit is undefined.
 template <typename Fit>
 Pss_samples::Plane_value evaluate(const Pss_samples& samples, const Vector3& x, Fit&& fit) {
-  const Pss_step s = fit(x);
+  Pss_neighborhood& nb = thread_neighborhood();
+  nb.gather(samples, x, samples.reach());
+  const Pss_step s = fit(nb, x);
   if (s.defined) return {s.value, s.gradient};
   return samples.nearest_plane(x);
 }

@@ -26,7 +26,7 @@ class Apss_surface final : public internal::Fitted_surface<Apss_surface, Surface
 
  private:
   friend class internal::Fitted_surface<Apss_surface, Surface_kind::apss>;
-  internal::Pss_step fit(const Vector3& x) const;
+  internal::Pss_step fit(const internal::Pss_neighborhood& nb, const Vector3& x) const;
 };
 
 extern template class internal::Fitted_surface<Apss_surface, Surface_kind::apss>;

@@ -22,7 +22,7 @@ class Imls_surface final : public internal::Fitted_surface<Imls_surface, Surface
 
  private:
   friend class internal::Fitted_surface<Imls_surface, Surface_kind::imls>;
-  internal::Pss_step fit(const Vector3& x) const;
+  internal::Pss_step fit(const internal::Pss_neighborhood& nb, const Vector3& x) const;
 };
 
 extern template class internal::Fitted_surface<Imls_surface, Surface_kind::imls>;

@@ -24,7 +24,7 @@ class Rimls_surface final : public internal::Fitted_surface<Rimls_surface, Surfa
 
  private:
   friend class internal::Fitted_surface<Rimls_surface, Surface_kind::rimls>;
-  internal::Pss_step fit(const Vector3& x) const;
+  internal::Pss_step fit(const internal::Pss_neighborhood& nb, const Vector3& x) const;
 };
 
 extern template class internal::Fitted_surface<Rimls_surface, Surface_kind::rimls>;

@@ -11,21 +11,27 @@ template class internal::Fitted_surface<Apss_surface, Surface_kind::apss>;
 Apss_surface::Apss_surface(Oriented_point_cloud cloud, const Pss_parameters& parameters)
     : Fitted_surface(std::move(cloud), parameters) {}
 
-internal::Pss_step Apss_surface::fit(const Vector3& x) const {
-  // Weighted moments in the frame centred on x (q = p - x), one pass over the neighbours.
-  const bool per_point = samples_.has_per_point_radii();
-  double sw = 0, spp = 0, spn = 0, swh = 0;
-  Vector3 sp = Vector3::Zero(), sn = Vector3::Zero();
-  samples_.for_each_neighbor(x, [&](std::size_t i, const Vector3& q, const internal::Kernel_value& k) {
-    const double w = k.phi;
-    const Vector3& n = samples_.normal(i);
-    sw += w;
-    sp += w * q;
-    sn += w * n;
-    spp += w * q.squaredNorm();
-    spn += w * q.dot(n);
-    if (per_point) swh += w * samples_.radius(i);
+internal::Pss_step Apss_surface::fit(const internal::Pss_neighborhood& nb, const Vector3& x) const {
+  // Weighted moments in the frame centred on x (q = p - x), one pass over the neighbours, four at a time.
+  using internal::Array4;
+  const bool per_point = nb.per_point_radii();
+  Array4 aw = Array4::Zero(), apx = aw, apy = aw, apz = aw, anx = aw, any = aw, anz = aw, app = aw, apn = aw,
+         awh = aw;
+  nb.for_each_batch(x, [&](const internal::Neighbor_batch& b) {
+    const Array4& w = b.phi;
+    aw += w;
+    apx += w * b.qx;
+    apy += w * b.qy;
+    apz += w * b.qz;
+    anx += w * b.nx;
+    any += w * b.ny;
+    anz += w * b.nz;
+    app += w * (b.qx * b.qx + b.qy * b.qy + b.qz * b.qz);
+    apn += w * (b.qx * b.nx + b.qy * b.ny + b.qz * b.nz);
+    if (per_point) awh += w * b.radius;
   });
+  const double sw = aw.sum(), spp = app.sum(), spn = apn.sum(), swh = awh.sum();
+  const Vector3 sp(apx.sum(), apy.sum(), apz.sum()), sn(anx.sum(), any.sum(), anz.sum());
   internal::Pss_step s;
   if (!(sw > 0)) return s;
   const double inv = 1 / sw;

@@ -77,6 +77,21 @@ bool Pss_samples::is_defined_at(const Vector3& x) const {
 
 std::size_t Pss_samples::nearest_in_reach(const Vector3& x) const {
   std::size_t best = cloud_.size();
+  if (inv_radius2_.empty()) {
+    // Global support: the highest kernel value is the smallest distance below the support (ties: the first
+    // slot, the runs come in increasing slot order). The test rarely succeeds once a close sample is seen.
+    double best_d2 = support_ * support_;
+    grid_.for_each_run_in_ball(x, support_, [&](std::size_t b, std::size_t e) {
+      for (std::size_t s = b; s < e; ++s) {
+        const double d2 = (grid_.slot_point(s) - x).squaredNorm();
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          best = s;
+        }
+      }
+    });
+    return best;
+  }
   double best_phi = 0;
   for_each_neighbor(x, [&](std::size_t s, const Vector3&, const Kernel_value& k) {
     if (k.phi > best_phi || (k.phi == best_phi && s < best)) {
@@ -90,6 +105,64 @@ std::size_t Pss_samples::nearest_in_reach(const Vector3& x) const {
 Pss_samples::Plane_value Pss_samples::nearest_plane(const Vector3& x) const {
   const std::size_t i = grid_.nearest(x);
   return {(x - cloud_.points[i]).dot(cloud_.normals[i]), cloud_.normals[i]};
+}
+
+}  // namespace pmorph::internal
+
+namespace pmorph::internal {
+
+void Pss_neighborhood::gather(const Pss_samples& samples, const Vector3& centre, double reach) {
+  centre_ = centre;
+  reach_ = reach;
+  kernel_reach_ = samples.reach();
+  support_ = samples.support();
+  inv_h2_ = samples.inv_support2();
+  per_point_ = samples.has_per_point_radii();
+  gathered_ = true;
+  const Neighbor_search& grid = samples.grid();
+  const double r2 = reach * reach;
+  std::size_t k = 0;
+  // Every point of a run is written, and the count advances only for those in the ball: no branch per point
+  // (half of the points of the runs are outside, an unpredictable test).
+  grid.for_each_run_in_ball(centre, reach, [&](std::size_t b, std::size_t e) {
+    const std::size_t need = k + (e - b) + 4;
+    if (ox_.size() < need)
+      for (auto* v : {&ox_, &oy_, &oz_, &nx_, &ny_, &nz_, &inv_r2_, &radius_}) v->resize(2 * need);
+    double *ox = ox_.data(), *oy = oy_.data(), *oz = oz_.data();
+    double *nx = nx_.data(), *ny = ny_.data(), *nz = nz_.data();
+    for (std::size_t s = b; s < e; ++s) {
+      const Vector3 o = grid.slot_point(s) - centre;
+      const Vector3& n = samples.normal(s);
+      ox[k] = o.x();
+      oy[k] = o.y();
+      oz[k] = o.z();
+      nx[k] = n.x();
+      ny[k] = n.y();
+      nz[k] = n.z();
+      if (per_point_) {
+        inv_r2_[k] = samples.inv_radius2(s);
+        radius_[k] = samples.radius(s);
+      }
+      k += o.squaredNorm() <= r2 ? 1 : 0;
+    }
+  });
+  count_ = k;
+  padded_ = (k + 3) / 4 * 4;
+  if (ox_.size() < padded_ + 4)
+    for (auto* v : {&ox_, &oy_, &oz_, &nx_, &ny_, &nz_, &inv_r2_, &radius_}) v->resize(padded_ + 4);
+  // Padding: beyond every kernel (the evaluation point is within `reach` of the centre), null normal.
+  const double far = 4 * reach;
+  for (std::size_t i = k; i < padded_; ++i) {
+    ox_[i] = oy_[i] = oz_[i] = far;
+    nx_[i] = ny_[i] = nz_[i] = 0;
+    inv_r2_[i] = 1 / r2;
+    radius_[i] = 0;
+  }
+}
+
+Pss_neighborhood& thread_neighborhood() {
+  thread_local Pss_neighborhood nb;
+  return nb;
 }
 
 }  // namespace pmorph::internal

@@ -13,57 +13,64 @@ Rimls_surface::Rimls_surface(Oriented_point_cloud cloud, const Pss_parameters& p
     : Fitted_surface(std::move(cloud), parameters) {}
 
 namespace {
-struct Rimls_neighbor {
-  Vector3 px;  // x - p_i
-  Vector3 n;
-  double fx;   // (x - p_i).n_i
-  double phi, dphi;
-};
 // Öztireli et al. stop refitting when the gradient settles; MeshLab's defaults (at most 3 refits, 1e-3).
 constexpr int max_refits = 3;
 constexpr double refit_threshold = 1e-3;
 }  // namespace
 
-internal::Pss_step Rimls_surface::fit(const Vector3& x) const {
-  // The refits revisit the same neighbours: gather them once into a per-thread buffer (no allocation once warm).
-  thread_local std::vector<Rimls_neighbor> nbs;
-  nbs.clear();
-  const bool per_point = samples_.has_per_point_radii();
-  double swh = 0, sw0 = 0;
-  samples_.for_each_neighbor(x, [&](std::size_t i, const Vector3& q, const internal::Kernel_value& k) {
-    nbs.push_back({-q, samples_.normal(i), -q.dot(samples_.normal(i)), k.phi, k.dphi});
-    sw0 += k.phi;
-    if (per_point) swh += k.phi * samples_.radius(i);
-  });
+internal::Pss_step Rimls_surface::fit(const internal::Pss_neighborhood& nb, const Vector3& x) const {
+  using internal::Array4;
+  const bool per_point = nb.per_point_radii();
   internal::Pss_step s;
-  if (nbs.empty() || !(sw0 > 0)) return s;
+  if (nb.empty()) return s;
   const Pss_parameters& prm = samples_.parameters();
-  const double h = per_point ? swh / sw0 : samples_.support();
-  // sigma_r is relative to the local support (the paper gives it in units of the spacing scale).
-  const double inv_sr2 = 1 / std::pow((prm.rimls_sigma_r > 0 ? prm.rimls_sigma_r : 0.5) * h, 2);
+  // sigma_r is relative to the local support (the paper gives it in units of the spacing scale). With
+  // per-point radii the local support is the weighted mean radius, known after the first pass.
   const double inv_sn2 = 1 / (prm.rimls_sigma_n * prm.rimls_sigma_n);
-  double f = 0;
+  const double sr = prm.rimls_sigma_r > 0 ? prm.rimls_sigma_r : 0.5;
+  double f = 0, h = samples_.support(), inv_sr2 = 0;
   Vector3 grad = Vector3::Zero();
   for (int refit = 0; refit <= max_refits; ++refit) {
-    double sw = 0, sf = 0;
-    Vector3 sgw = Vector3::Zero(), sgf = Vector3::Zero(), sn = Vector3::Zero();
-    for (const Rimls_neighbor& nb : nbs) {
-      double alpha = 1;
+    Array4 aw = Array4::Zero(), af = aw, awh = aw, agwx = aw, agwy = aw, agwz = aw, agfx = aw, agfy = aw,
+           agfz = aw, anx = aw, any = aw, anz = aw;
+    nb.for_each_batch(x, [&](const internal::Neighbor_batch& b) {
+      const Array4 fx = -(b.qx * b.nx + b.qy * b.ny + b.qz * b.nz);  // (x - p_i).n_i
+      Array4 phi = b.phi, dphi = b.dphi;
       if (refit > 0) {
-        const double r = nb.fx - f;
-        alpha = std::exp(-r * r * inv_sr2 - (nb.n - grad).squaredNorm() * inv_sn2);
+        const Array4 r = fx - f;
+        const Array4 dn = (b.nx - grad.x()).square() + (b.ny - grad.y()).square() + (b.nz - grad.z()).square();
+        const Array4 alpha = (-r * r * inv_sr2 - dn * inv_sn2).exp();
+        phi *= alpha;
+        dphi *= alpha;
+      } else if (per_point) {
+        awh += phi * b.radius;
       }
-      const double w = alpha * nb.phi;
-      const Vector3 gw = (alpha * nb.dphi) * nb.px;
-      sw += w;
-      sf += w * nb.fx;
-      sgw += gw;
-      sgf += gw * nb.fx;
-      sn += w * nb.n;
+      const Array4 gx = -dphi * b.qx, gy = -dphi * b.qy, gz = -dphi * b.qz;
+      aw += phi;
+      af += phi * fx;
+      agwx += gx;
+      agwy += gy;
+      agwz += gz;
+      agfx += gx * fx;
+      agfy += gy * fx;
+      agfz += gz * fx;
+      anx += phi * b.nx;
+      any += phi * b.ny;
+      anz += phi * b.nz;
+    });
+    const double sw = aw.sum();
+    if (!(sw > 0)) {
+      if (refit == 0) return s;  // no sample in reach
+      break;                     // every weight vanished: keep the previous fit
     }
-    if (!(sw > 0)) break;  // every weight vanished: keep the previous fit
+    if (refit == 0) {
+      if (per_point) h = awh.sum() / sw;
+      inv_sr2 = 1 / (sr * h * sr * h);
+    }
+    const Vector3 sgw(agwx.sum(), agwy.sum(), agwz.sum()), sgf(agfx.sum(), agfy.sum(), agfz.sum()),
+        sn(anx.sum(), any.sum(), anz.sum());
     const Vector3 previous = grad;
-    f = sf / sw;
+    f = af.sum() / sw;
     grad = (sgf + sn - f * sgw) / sw;
     if (refit > 0 && (grad - previous).squaredNorm() <= refit_threshold * refit_threshold * grad.squaredNorm()) break;
   }

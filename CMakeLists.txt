@@ -44,6 +44,13 @@ include(GNUInstallDirs)
 file(GLOB_RECURSE PMORPH_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/*.cpp)
 add_library(pmorph STATIC ${PMORPH_LIB_SOURCES})
 add_library(pmorph::pmorph ALIAS pmorph)
+# CGAL 5.5's jet_estimate_normals binds its callback (or the default std::function) to a reference to a
+# temporary (jet_estimate_normals.h:209) and uses it at line 236: ASan's use-after-scope check stops there,
+# in CGAL's code. That check is turned off for the one file that calls it; everything else keeps it.
+if(PMORPH_SANITIZE MATCHES "address")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/lib/io/normal_estimation.cpp PROPERTIES
+                              COMPILE_OPTIONS -fno-sanitize-address-use-after-scope)
+endif()
 target_include_directories(pmorph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

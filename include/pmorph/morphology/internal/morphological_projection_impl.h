@@ -446,7 +446,8 @@ Vector3 Morphological_projector<E>::result_normal(const Vector3& x, const Morpho
     // The polish leaves a vertex contact within about 1e-4 x scale of the vertex: look that far around b.
     const double delta = 1e-3 * element_.scale();
     for (int d = 0; d < 27 && k < max_generators; ++d) {
-      const Vector3 direction(d % 3 - 1, d / 3 % 3 - 1, d / 9 - 1);
+      const int dx = d % 3 - 1, dy = d / 3 % 3 - 1, dz = d / 9 - 1;  // the 26 neighbours of the cell
+      const Vector3 direction(dx, dy, dz);
       if (direction.isZero()) continue;
       const Vector3 g = element_.gradient_at(m.center, x + delta * direction.normalized()).normalized();
       bool known = false;

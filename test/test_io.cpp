@@ -13,12 +13,12 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
-#include <CGAL/Random.h>
-#include <CGAL/point_generators_3.h>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -343,8 +343,7 @@ TEST(MeshSampling, PoissonDiskSpacingCountAndCoverage) {
   EXPECT_LE(std::abs(double(c.samples.size()) - expected), 1.0);
 
   // Nearest-neighbour distances, brute force over a local window (independent of pmorph's grid).
-  pmorph::Oriented_point_cloud sorted = c.samples;
-  std::vector<std::size_t> order(sorted.size());
+  std::vector<std::size_t> order(c.samples.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return c.samples.points[a].x() < c.samples.points[b].x(); });
   std::vector<Vector3> xs;
@@ -368,15 +367,39 @@ TEST(MeshSampling, PoissonDiskSpacingCountAndCoverage) {
   EXPECT_GT(min_nn, 0.5 * h);
   EXPECT_GT(mean_nn, 0.75 * h);
   EXPECT_LT(mean_nn, 0.85 * h);
-  // Coverage: independent uniform points on the surface (CGAL's generator) all have a sample nearby.
-  CGAL::Random random(11);
-  CGAL::Random_points_in_triangle_mesh_3<pmorph::Triangle_mesh> generator(c.mesh, random);
-  double max_gap = 0;
-  for (int k = 0; k < 20000; ++k, ++generator) {
-    const auto& p = *generator;
-    max_gap = std::max(max_gap, nearest_in(xs, Vector3(p.x(), p.y(), p.z()), std::size_t(-1), 3 * h));
+  // Coverage: independent uniform points on the surface all have a sample nearby. The points come from this
+  // test's own area-weighted generator (std::mt19937_64, a fixed seed): CGAL 5.5's
+  // Random_points_in_triangle_mesh_3 draws part of each point from CGAL's default random source, whose seed
+  // changes from run to run, so the check it gave was not reproducible.
+  std::vector<std::array<Vector3, 3>> triangles;
+  std::vector<double> cumulative_area;
+  double total_area = 0;
+  for (auto f : faces(c.mesh)) {
+    std::array<Vector3, 3> t;
+    int k = 0;
+    for (auto v : vertices_around_face(halfedge(f, c.mesh), c.mesh)) {
+      const auto& p = c.mesh.point(v);
+      t[std::size_t(k++)] = Vector3(p.x(), p.y(), p.z());
+    }
+    total_area += 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm();
+    triangles.push_back(t);
+    cumulative_area.push_back(total_area);
   }
-  EXPECT_LT(max_gap, h);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double max_gap = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const std::size_t t = std::min<std::size_t>(
+        std::size_t(std::lower_bound(cumulative_area.begin(), cumulative_area.end(), unit(rng) * total_area) -
+                    cumulative_area.begin()),
+        triangles.size() - 1);
+    const double a = std::sqrt(unit(rng)), b = unit(rng);
+    const Vector3 q = (1 - a) * triangles[t][0] + a * (1 - b) * triangles[t][1] + a * b * triangles[t][2];
+    max_gap = std::max(max_gap, nearest_in(xs, q, std::size_t(-1), 3 * h));
+  }
+  // The covering radius of a random Poisson-disk set is not bounded by its spacing: 2M points of this
+  // generator find a gap of 1.0016 h, CGAL's generator (other points) one of 1.017 h. Documented: 1.05 h.
+  EXPECT_LT(max_gap, 1.05 * h);
   RecordProperty("min_nn_over_h", std::to_string(min_nn / h));
   RecordProperty("mean_nn_over_h", std::to_string(mean_nn / h));
   RecordProperty("max_gap_over_h", std::to_string(max_gap / h));

@@ -481,6 +481,7 @@ Voxel_reference fandisk_reference(const Fandisk& f, bool closing) {
 // vertices where exactly two sharp edges meet.
 struct Crease_edge {
   Vector3 a, b;
+  Vector3 n1, n2;  // outward normals of the two faces
   bool convex = false;
   int crease = 0;
 };
@@ -504,6 +505,7 @@ std::vector<Crease_edge> sharp_edges(const Triangle_mesh& mesh, double min_angle
     if (n1.dot(n2) > std::cos(min_angle)) continue;
     Crease_edge c;
     c.a = point(mesh.source(h)), c.b = point(mesh.target(h));
+    c.n1 = n1, c.n2 = n2;
     // Convex when the far vertex of the second face is behind the first face's plane.
     c.convex = (point(mesh.target(mesh.next(o))) - c.a).dot(n1) < 0;
     edges.push_back(c);
@@ -524,6 +526,34 @@ std::vector<Crease_edge> sharp_edges(const Triangle_mesh& mesh, double min_angle
   for (std::size_t i = 0; i < edges.size(); ++i) edges[i].crease = find(int(i));
   return edges;
 }
+
+// Whether a point q of a mesh edge lies on the boundary of the exact closing by a ball of radius s: some ball
+// of radius s touches the mesh at q from outside without containing any other mesh point, i.e. its centre
+// q + s u, u on the arc of q's normal cone (between the two face normals), is at distance s from the mesh
+// (AABB tree; 17 directions along the arc). A concave edge point has no such ball (the closing fills it), nor
+// has a convex one next to a filled concavity. The voxel closing cannot decide this at a convex edge: its
+// boundary lies up to half a cell off each face there, so up to sqrt(2)/2 cell = 0.28 σ_p off a right-angled
+// edge the closing keeps.
+class Exact_closing_edges {
+ public:
+  Exact_closing_edges(const Triangle_mesh& mesh, double s) : tree_(faces(mesh).first, faces(mesh).second, mesh), s_(s) {
+    tree_.accelerate_distance_queries();
+  }
+  bool kept(const Vector3& q, const Crease_edge& e) const {
+    constexpr int arc = 16;
+    for (int k = 0; k <= arc; ++k) {
+      const Vector3 c = q + s_ * (double(arc - k) * e.n1 + double(k) * e.n2).normalized();
+      if (std::sqrt(tree_.squared_distance(K::Point_3(c.x(), c.y(), c.z()))) >= s_ * (1 - 1e-9)) return true;
+    }
+    return false;
+  }
+
+ private:
+  using K = CGAL::Epick;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_face_graph_triangle_primitive<Triangle_mesh>>>;
+  Tree tree_;
+  double s_;
+};
 
 // Points every `step` along the edges, with their edge.
 std::vector<std::pair<Vector3, std::size_t>> points_on(const std::vector<Crease_edge>& edges, double step) {
@@ -608,32 +638,42 @@ TEST(Closing, FandiskKeepsItsCreasesAndMatchesAVoxelReference) {
   EXPECT_GE(worst_recall, 0.95);
 }
 
-// Known gap, disabled: one of the ~10 Π_1D* samples of the fandisk closing lies 4.4 spacings from every sharp
-// edge the closing kept (goal 0.5; 0.17 at 71366b8). It appeared when the PSS neighbourhood gathering
-// (ec7569b) and the ball's closest-sample fit (65a0882) landed together; with the mean shift instead of
-// the closest-sample fit it is 5.0 spacings, so the fit is not the cause. Not bisected further.
-TEST(Closing, DISABLED_FandiskCreaseSamplesLieOnKeptEdges) {
+// Precision of Π_1D*: every crease sample within 0.5 spacing of an exact crease of the closing, i.e. of a
+// sharp mesh edge (> 20°) the exact closing keeps (Exact_closing_edges). The voxel closing decided "kept"
+// until 2026-12-13 (|voxel distance| <= 0.2 spacing at the edge): it dropped the convex top edge near
+// (0.46, 0.256, -0.02), where the voxel boundary lies 0.25 spacing off the mesh, and the crease sample Σ
+// puts 0.04 spacing from that edge counted as 4.4 spacings off.
+TEST(Closing, FandiskCreaseSamplesLieOnKeptEdges) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
   const Fandisk_closing c = close_fandisk(path);
   const double h = c.h;
   const Morphological_samples& closed = c.closed;
   ASSERT_GT(closed.feature_count, 0u);
-  const Voxel_reference reference = fandisk_reference(c.f, true);
-  // Every Π_1D* sample must lie near a sharp edge (> 20°) the closing kept.
+  const Exact_closing_edges exact(c.f.mesh, c.s);
+  const std::vector<Crease_edge> edges = sharp_edges(c.f.mesh, 20 * pi / 180);
   std::vector<Vector3> kept;
-  for (const auto& [q, i] : points_on(sharp_edges(c.f.mesh, 20 * pi / 180), 0.05 * h))
-    if (std::abs(reference.at(q)) <= 0.2 * h) kept.push_back(q);
+  for (const auto& [q, i] : points_on(edges, 0.05 * h))
+    if (exact.kept(q, edges[i])) kept.push_back(q);
+  ASSERT_FALSE(kept.empty());
   const internal::Neighbor_search on_creases(kept);
   double worst_feature = 0;
   for (std::size_t i = 0; i < closed.feature_count; ++i)
     worst_feature = std::max(worst_feature, nearest_distance(on_creases, closed.cloud.points[i]));
-  std::cout << "  farthest crease sample " << worst_feature / h << " spacing from a kept sharp edge\n";
+  std::cout << "  " << closed.feature_count << " crease samples, the farthest " << worst_feature / h
+            << " spacing from a sharp edge the exact closing keeps\n";
   EXPECT_LE(worst_feature, 0.5 * h);
 }
 
-// Known gap, disabled: relative radius 0.47 (goal 0.65), mean nearest-neighbour ratio 0.78. Σ's Poisson disk
-// is in 6D (positions / σ_p, centres / σ_c): where the centres move fast two samples may be closer than σ_p
-// in space, by design (Eq. 17-18), which the 3D measure counts against it.
+// Known gap, disabled: relative radius 0.454 (goal 0.65), mean nearest-neighbour ratio 0.783 over 3925
+// samples, 196 below 0.65 (2026-12-13). Two causes, neither the Π_1D* samples (no worst pair has one):
+// - the worst pair is 0.65 spacing apart, normals 39° apart, centres 0.80 s apart (6D distance 1.03), 2.1
+//   spacings from a right-angled mesh edge: the closing bends there with a radius of about one spacing, so the
+//   centres c = x + s n move five times faster than x and Eq. 17-18's 6D radius lets samples come that
+//   close in space (morpho-adaptive density, in a strip narrower than the 2-spacing density ball);
+// - the next ones (0.54-0.60) are flat pairs at the Poisson radius itself (0.97-1.0 spacing, 6D distance
+//   1.00-1.05) whose 2-spacing ball holds only 4-5 same-side samples (median 7): Σ's blue noise has holes
+//   that the per-sample density estimate, from so few samples, turns into low ratios. Counting within 3 or
+//   4 spacings (outside 20° edges) gives min 0.589 / 0.637, mean 0.790 / 0.789: still short of 0.65.
 TEST(Closing, DISABLED_FandiskClosingIsBlueNoiseOnSmoothParts) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
   const Fandisk_closing c = close_fandisk(path);

@@ -1,7 +1,11 @@
 // Projections per second of the four point set surfaces on the input (1M noisy sphere samples),
 // failure rates, and RMS projection errors on a noisy sphere and torus.
 //
-//   cmake --build build --target bench_pss && ./build/benchmark/bench_pss [points=1000000]
+//   cmake --build build --target bench_pss && ./build/benchmark/bench_pss [points=1000000] [model...]
+//
+// Models (spss, apss, rimls, imls; all when none is given) restrict both tables, e.g. `apss rimls` to
+// compare two models in one run.
+#include <pmorph/error.h>
 #include <pmorph/pss/project_points.h>
 
 #include <tbb/global_control.h>
@@ -12,14 +16,12 @@
 #include <cstdlib>
 #include <iterator>
 #include <random>
+#include <string>
 #include <vector>
 
 using pmorph::Vector3;
 
 namespace {
-
-const pmorph::Surface_kind kinds[] = {pmorph::Surface_kind::spss, pmorph::Surface_kind::apss,
-                                      pmorph::Surface_kind::rimls, pmorph::Surface_kind::imls};
 
 pmorph::Oriented_point_cloud noisy_sphere(std::size_t n, double noise, unsigned seed) {
   std::mt19937 rng(seed);
@@ -82,7 +84,28 @@ Run run(const pmorph::Point_set_surface& s, const std::vector<Vector3>& queries,
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::size_t n = argc > 1 ? std::size_t(std::atoll(argv[1])) : 1000000;
+  std::size_t n = 1000000;
+  std::vector<pmorph::Surface_kind> kinds;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("usage: bench_pss [points=1000000] [spss|apss|rimls|imls ...] (all models when none is given)\n");
+      return 0;
+    }
+    if (a.find_first_not_of("0123456789") == std::string::npos) {
+      n = std::size_t(std::atoll(a.c_str()));
+      continue;
+    }
+    try {
+      kinds.push_back(pmorph::surface_kind_from_string(a, "model"));
+    } catch (const pmorph::Parameter_error& e) {
+      std::fprintf(stderr, "bench_pss: %s\n", e.what());
+      return 2;
+    }
+  }
+  if (kinds.empty())
+    kinds = {pmorph::Surface_kind::spss, pmorph::Surface_kind::apss, pmorph::Surface_kind::rimls,
+             pmorph::Surface_kind::imls};
   const double noise = 0.005, offset = 0.01;
   // Support holding 30 samples on average: pi h^2 n / (4 pi) = 30.
   const double h = std::sqrt(30.0 * 4.0 / double(n));

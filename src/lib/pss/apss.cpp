@@ -1,6 +1,8 @@
 // pmorph: the APSS point set surface.
 #include <pmorph/pss/apss.h>
 
+#include <pmorph/internal/pss_sums.h>
+
 #include <cmath>
 #include <utility>
 
@@ -12,30 +14,14 @@ Apss_surface::Apss_surface(Oriented_point_cloud cloud, const Pss_parameters& par
     : Fitted_surface(std::move(cloud), parameters) {}
 
 internal::Pss_step Apss_surface::fit(const internal::Pss_neighborhood& nb, const Vector3& x) const {
-  // Weighted moments in the frame centred on x (q = p - x), one pass over the neighbours, four at a time.
-  using internal::Array4;
-  const bool per_point = nb.per_point_radii();
-  Array4 aw = Array4::Zero(), apx = aw, apy = aw, apz = aw, anx = aw, any = aw, anz = aw, app = aw, apn = aw,
-         awh = aw;
-  nb.for_each_batch(x, [&](const internal::Neighbor_batch& b) {
-    const Array4& w = b.phi;
-    aw += w;
-    apx += w * b.qx;
-    apy += w * b.qy;
-    apz += w * b.qz;
-    anx += w * b.nx;
-    any += w * b.ny;
-    anz += w * b.nz;
-    app += w * (b.qx * b.qx + b.qy * b.qy + b.qz * b.qz);
-    apn += w * (b.qx * b.nx + b.qy * b.ny + b.qz * b.nz);
-    if (per_point) awh += w * b.radius;
-  });
-  const double sw = aw.sum(), spp = app.sum(), spn = apn.sum(), swh = awh.sum();
-  const Vector3 sp(apx.sum(), apy.sum(), apz.sum()), sn(anx.sum(), any.sum(), anz.sum());
+  const internal::Pss_moments m = internal::weighted_moments<true>(nb, x);
+  const double sw = m.w, spp = m.qq, spn = m.qn;
+  const Vector3& sp = m.q;
+  const Vector3& sn = m.n;
   internal::Pss_step s;
   if (!(sw > 0)) return s;
   const double inv = 1 / sw;
-  const double h = per_point ? swh * inv : samples_.support();
+  const double h = internal::local_support(samples_, sw, m.w_radius);
   // Guennebaud & Gross 2007, Eq. 13-15 (normalised weights), with u4 scaled by the spherical parameter.
   // The denominator is sw times the weighted positional variance: near zero for one sample or coincident
   // samples, where the sphere is undetermined and the plane (u4 = 0) is kept.

@@ -615,13 +615,14 @@ TEST(Closing, FandiskKeepsItsCreasesAndMatchesAVoxelReference) {
   EXPECT_LT(e.rms, 0.1 * h + cell);
   EXPECT_LT(e.p99, 0.3 * h + cell);
 
-  // Exact creases: sharp convex edges (> 30°) where the closing is the mesh (the voxel closing's boundary
-  // within a fifth of the spacing: concave creases and the convex ones next to a filled concavity are not).
+  // Exact creases: sharp convex edges (> 30°) the exact closing keeps (Exact_closing_edges: concave creases
+  // and the convex ones next to a filled concavity are not kept).
   const internal::Neighbor_search all(closed.cloud.points);
+  const Exact_closing_edges exact(f.mesh, s);
   const std::vector<Crease_edge> edges = sharp_edges(f.mesh, 30 * pi / 180);
   std::map<int, std::pair<int, int>> recall;  // crease -> (kept points, points with a sample within h)
   for (const auto& [q, i] : points_on(edges, 0.25 * h)) {
-    if (!edges[i].convex || std::abs(reference.at(q)) > 0.2 * h) continue;
+    if (!edges[i].convex || !exact.kept(q, edges[i])) continue;
     auto& r = recall[edges[i].crease];
     ++r.first;
     if (nearest_distance(all, q) <= h) ++r.second;

@@ -3,10 +3,12 @@
 // memory budget refuses a request before doing any work; bad parameters and degenerate clouds give the
 // documented exception or status; cancellation leaves nothing behind.
 #include <pmorph/collision/collide.h>
+#include <pmorph/io/read_point_cloud.h>
 #include <pmorph/morphology/dilate.h>
 #include <pmorph/morphology/morphology_sampling.h>
 #include <pmorph/morphology/morphology_sequence.h>
 #include <pmorph/pss/point_set_surface.h>
+#include <pmorph/sampling/mesh_sampling.h>
 #include <pmorph/structuring_element/structuring_element.h>
 
 #include "analytic_surfaces.h"
@@ -15,10 +17,18 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <mutex>
+#include <string>
 #include <vector>
 
 using namespace pmorph;
@@ -221,6 +231,45 @@ TEST(DegenerateClouds, DilationGivesAResultOrAnInputError) {
   for (const Vector3& p : out.points) EXPECT_NEAR(p.norm(), 1.1, 0.02);
 }
 
+// Four samples 5 apart and a ball of 0.1: the closing would work on the surface of separate caps around the
+// samples. The sequences refuse it with the sizes in the message; an element of a quarter of the spacing or
+// more is accepted; a dilation alone still gives its caps.
+TEST(DegenerateClouds, SequencesRefuseSamplesIsolatedAtTheElementScale) {
+  Oriented_point_cloud sparse;
+  sparse.push_back(Vector3(0, 0, 0), Vector3(0, 0, 1));
+  sparse.push_back(Vector3(5, 0, 0), Vector3(1, 0, 0));
+  sparse.push_back(Vector3(0, 5, 0), Vector3(0, 1, 0));
+  sparse.push_back(Vector3(0, 0, 5), Vector3(0, 0, 1));
+  Morphological_samples out;
+  for (Morphology_operation operation : {Morphology_operation::closing, Morphology_operation::opening}) {
+    try {
+      apply_morphology_sequence(sparse, {{operation, Ball_element(0.1)}}, Morphology_sequence_parameters(), out);
+      ADD_FAILURE() << "no Parameter_error for " << to_string(operation);
+    } catch (const Parameter_error& e) {
+      const std::string message = e.what();
+      std::cout << "[ message  ] " << message << "\n";
+      EXPECT_NE(message.find("element scale: 0.1 is too small"), std::string::npos) << message;
+      EXPECT_NE(message.find("6.03"), std::string::npos) << message;  // mean distance to the 3 others
+    }
+    EXPECT_EQ(out.size(), 0u);
+  }
+  // Just above a quarter of the mean spacing (6.036 / 4 = 1.509): the check lets it through.
+  Morphology_sequence_parameters coarse;
+  coarse.spacing = 0.5;
+  EXPECT_NO_THROW(apply_morphology_sequence(sparse, {{Morphology_operation::closing, Ball_element(1.6)}}, coarse, out));
+  const auto surface = make_point_set_surface(Surface_kind::apss, sparse, Pss_parameters());
+  Morphology_sampling_parameters parameters;
+  parameters.spacing = 0.05;
+  Oriented_point_cloud caps;
+  EXPECT_EQ(sample_morphology(*surface, Ball_element(0.1), Morphology_side::dilation, parameters, caps).status,
+            Morphology_status::success);
+  for (const Vector3& p : caps.points) {
+    double nearest = HUGE_VAL;
+    for (const Vector3& q : sparse.points) nearest = std::min(nearest, (p - q).norm());
+    EXPECT_NEAR(nearest, 0.1, 1e-6);
+  }
+}
+
 // Cancellation: the callback's refusal ends the work with the cancelled status and an empty output, from
 // the first report on and from a late one.
 TEST(Cancellation, MorphologyAndSequencesLeaveNothing) {
@@ -243,6 +292,144 @@ TEST(Cancellation, MorphologyAndSequencesLeaveNothing) {
     EXPECT_EQ(s.status, Morphology_status::cancelled) << stop_at;
     EXPECT_EQ(samples.size(), 0u);
   }
+}
+
+// A callback that refuses every report from the first one at or beyond `at` on, and records the reports
+// that still came after the refusal: the work done after the cancellation, as a fraction of the whole.
+class Canceller {
+ public:
+  explicit Canceller(double at) : at_(at) {}
+  Progress_callback callback() {
+    return [this](double t) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (refused_at_ < 0 && t >= at_) {
+        refused_at_ = t;
+        return false;
+      }
+      if (refused_at_ < 0) return true;
+      ++calls_after_;
+      latest_after_ = std::max(latest_after_, t);
+      return false;
+    };
+  }
+  /// The fraction at which the operation was refused (-1: never asked).
+  double refused_at() const { return refused_at_; }
+  /// How far the operation went after the refusal, in fraction of the whole (0: no report after it).
+  double work_after() const { return calls_after_ == 0 ? 0 : std::max(0.0, latest_after_ - refused_at_); }
+
+ private:
+  double at_, refused_at_ = -1, latest_after_ = 0;
+  int calls_after_ = 0;
+  std::mutex mutex_;
+};
+
+// Runs `f(callback)` with a Canceller at each of `cuts` (0: the first report, and where each stage starts):
+// Operation_cancelled every time, the first report made before any work, and nothing more than one poll's
+// worth of work after the refusal (the parallel loops may finish the chunks they had started).
+template <typename F>
+void expect_cancelled(const std::string& what, std::initializer_list<double> cuts, F f) {
+  for (double at : cuts) {
+    Canceller canceller(at);
+    EXPECT_THROW(f(canceller.callback()), Operation_cancelled) << what << " cut at " << at;
+    EXPECT_GE(canceller.refused_at(), at) << what << ": the callback never reached " << at;
+    if (at == 0) {
+      EXPECT_EQ(canceller.refused_at(), 0.0) << what << ": the first poll comes before any work";
+    }
+    EXPECT_LE(canceller.work_after(), 0.05) << what << " cut at " << at;
+  }
+}
+
+std::string temporary_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("pmorph_robustness_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+// A point file without normals, large enough for several polls of the parser (one per 65536 lines).
+std::string write_xyz(const std::string& name, int n) {
+  const Oriented_point_cloud cloud = pmorph_test::sample_sphere(1, n);
+  std::string text;
+  char line[96];
+  for (const Vector3& p : cloud.points) {
+    std::snprintf(line, sizeof line, "%.9g %.9g %.9g\n", p.x(), p.y(), p.z());
+    text += line;
+  }
+  const std::string path = temporary_path(name);
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+// Reading: the file's loading, the parser (every 65536 lines), the normal estimation (CGAL's jet fit, then
+// the MST); cancelled at the end too, nothing is returned.
+TEST(Cancellation, ReadingStopsWhileLoadingParsingAndEstimatingNormals) {
+  const std::string large = write_xyz("large.xyz", 200000), small = write_xyz("small.xyz", 3000);
+  Read_options options;
+  options.estimate_normals = false;
+  // No estimation: loading 0-30 %, parsing 30-100 %, polled at lines 0, 65536, 131072, 196608.
+  expect_cancelled("parsing", {0.0, 0.3, 0.5}, [&](const Progress_callback& callback) {
+    options.callback = callback;
+    return read_point_cloud(large, options);
+  });
+  // With the estimation: reading 0-25 %, the jet fit 25-85 %, the MST 85-100 %, a last poll at 100 %.
+  options.estimate_normals = true;
+  expect_cancelled("normal estimation", {0.25, 0.5, 0.999}, [&](const Progress_callback& callback) {
+    options.callback = callback;
+    return read_point_cloud(small, options);
+  });
+  options.callback = {};
+  const Oriented_point_cloud read = read_point_cloud(small, options);
+  EXPECT_EQ(read.size(), 3000u);
+  EXPECT_TRUE(read.has_normals());
+  Oriented_point_cloud unchanged = read;
+  unchanged.normals.clear();
+  expect_cancelled("estimate_and_orient_normals", {0.0, 0.5}, [&](const Progress_callback& callback) {
+    return estimate_and_orient_normals(unchanged, 18, callback);
+  });
+  EXPECT_FALSE(unchanged.has_normals());  // untouched by the cancelled estimation
+  std::filesystem::remove(large);
+  std::filesystem::remove(small);
+}
+
+// Point set surfaces: the grid, the default scale's neighbour search, the per-point radii; the functions
+// with a report turn it into their cancelled status.
+TEST(Cancellation, SurfaceConstructionAndMeshSamplingStop) {
+  const Oriented_point_cloud cloud = sphere(1, Vector3::Zero(), 30000);
+  for (bool per_point : {false, true}) {
+    expect_cancelled(per_point ? "per-point radii" : "global scale", {0.0, 0.1, 0.5}, [&](const Progress_callback& callback) {
+      Pss_parameters parameters;
+      parameters.per_point_radii = per_point;
+      parameters.callback = callback;
+      return make_point_set_surface(Surface_kind::apss, cloud, parameters);
+    });
+  }
+  Pss_parameters with_callback;
+  with_callback.callback = [](double) { return true; };
+  EXPECT_FALSE(make_point_set_surface(Surface_kind::apss, cloud, with_callback)->parameters().callback);  // not kept
+
+  std::vector<std::pair<K::Point_3, K::Vector_3>> pwn, result;
+  for (std::size_t i = 0; i < 3000; ++i)
+    pwn.emplace_back(K::Point_3(cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z()),
+                     K::Vector_3(cloud.normals[i].x(), cloud.normals[i].y(), cloud.normals[i].z()));
+  int calls = 0;
+  const Morphology_report report = pmorph::dilate<CGAL::Sequential_tag>(
+      pwn, Ball_element(0.1), std::back_inserter(result),
+      CGAL::parameters::point_map(CGAL::First_of_pair_property_map<decltype(pwn)::value_type>())
+          .normal_map(CGAL::Second_of_pair_property_map<decltype(pwn)::value_type>())
+          .callback(std::function<bool(double)>([&](double) { return ++calls < 1; })));
+  EXPECT_EQ(report.status, Morphology_status::cancelled);
+  EXPECT_EQ(calls, 1);  // the surface's first poll
+  EXPECT_TRUE(result.empty());
+
+  // Mesh sampling of a unit cube at spacing 0.02: ~17 000 samples from ~87 000 candidates. Candidates
+  // 0-10 % (polled every 65536), weights 10-50 %, elimination 50-100 %, a last poll at 100 %.
+  Triangle_soup cube;
+  for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1));
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  Mesh_sampling_options sampling;
+  sampling.spacing = 0.02;
+  expect_cancelled("mesh sampling", {0.0, 0.05, 0.1, 0.3, 0.5, 0.999}, [&](const Progress_callback& callback) {
+    sampling.callback = callback;
+    return sample_triangle_soup(cube, sampling);
+  });
 }
 
 }  // namespace

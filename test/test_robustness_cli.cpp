@@ -112,6 +112,30 @@ TEST_F(Robustness_cli, MemoryBudgetRefusesAHundredGigabyteRequest) {
   EXPECT_EQ(run_status("dilate " + in + " -o " + out("p.ply") + " --se sphere --size 0.1 --max-points 0"), 2);
 }
 
+// pmorph sample at a spacing 10^5 times below the size of a unit cube: 2 A / (sqrt(3) h^2) = 6.93e10 samples
+// (hexagonal packing of the area A = 6), refused before any work with the estimate, status 1, no file;
+// --max-points lowers or raises the budget.
+TEST_F(Robustness_cli, SampleRefusesASpacingAboveTheMemoryBudget) {
+  const std::string box = write("box.off",
+                                "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+                                "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
+                                "3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n3 3 0 4\n3 3 4 7\n");
+  const Cli_run r = run("sample " + box + " -o " + out("o.ply") + " --spacing 1e-5");
+  EXPECT_EQ(r.status, 1) << r.err;
+  for (const char* part : {"max_points", "about 6.93e+10 samples", "GB", "--max-points"})
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
+  EXPECT_FALSE(fs::exists(file("o.ply")));
+  std::cout << "[ message  ] sample: " << r.err;
+  // Spacing 0.1: 693 samples, under the default budget; above a budget of 100 points.
+  EXPECT_EQ(run_status("--quiet sample " + box + " -o " + out("o.ply") + " --spacing 0.1"), 0);
+  const Cli_run small = run("sample " + box + " -o " + out("p.ply") + " --spacing 0.1 --max-points 100");
+  EXPECT_EQ(small.status, 1);
+  EXPECT_NE(small.err.find("budget of 100 points"), std::string::npos) << small.err;
+  EXPECT_FALSE(fs::exists(file("p.ply")));
+  EXPECT_EQ(run_status("--quiet sample " + box + " -o " + out("p.ply") + " --spacing 0.1 --max-points 1000"), 0);
+  EXPECT_EQ(run_status("sample " + box + " -o " + out("p.ply") + " --max-points 0"), 2);
+}
+
 // An erosion (or opening) by an element larger than the shape: status 0, an empty file, a warning, and the
 // JSON report says empty_result.
 TEST_F(Robustness_cli, ErosionThatConsumesTheShapeWritesAnEmptyResult) {
@@ -178,6 +202,11 @@ TEST_F(Robustness_cli, DegenerateCloudsGiveAResultOrAClearError) {
       }
       std::cout << "[ outcome  ] " << command << " " << name << ": status " << r.status << " "
                 << r.err.substr(0, r.err.find('\n')) << "\n";
+      // Samples 5 apart and a ball of 0.1: no surface for the closing's second step to work on.
+      if (name == "sparse" && command == "close") {
+        EXPECT_EQ(r.status, 1);
+        EXPECT_NE(r.err.find("element scale: 0.1 is too small for the input"), std::string::npos) << r.err;
+      }
     }
   }
 }

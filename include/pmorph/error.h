@@ -21,6 +21,18 @@ class Parameter_error : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// Thrown by the long operations that hand back data rather than a report (read_point_cloud() and
+/// read_point_set(), estimate_and_orient_normals(), sample_triangle_soup(), building a point set surface,
+/// estimate_mean_spacing() with a callback) when their `callback` returned false: the cancelled status of
+/// those functions. Nothing is returned or written. Operations that return a report (sample_morphology(),
+/// the sequences, dilate() ... open(), project_points()) report `cancelled` (or return false) instead, also
+/// when the cancellation came during their own point set surface construction. The CLI maps it to exit
+/// status 130.
+class Operation_cancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace pmorph
 
 #endif  // PMORPH_ERROR_H

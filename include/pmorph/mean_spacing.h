@@ -5,16 +5,20 @@
 #include <pmorph/point_cloud.h>
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace pmorph {
 
 /// Mean over the points of the average distance to their k nearest neighbours (the point itself excluded),
 /// as CGAL's compute_average_spacing. Deterministic, TBB-parallel when available. Returns 0 for fewer than
-/// two points; throws Input_error on a non-finite point and Parameter_error when k == 0.
-double estimate_mean_spacing(const std::vector<Vector3>& points, std::size_t k = 6);
-inline double estimate_mean_spacing(const Oriented_point_cloud& cloud, std::size_t k = 6) {
-  return estimate_mean_spacing(cloud.points, k);
+/// two points; throws Input_error on a non-finite point and Parameter_error when k == 0. `callback` gets the
+/// fraction done (false: Operation_cancelled).
+double estimate_mean_spacing(const std::vector<Vector3>& points, std::size_t k = 6,
+                             const std::function<bool(double)>& callback = {});
+inline double estimate_mean_spacing(const Oriented_point_cloud& cloud, std::size_t k = 6,
+                                    const std::function<bool(double)>& callback = {}) {
+  return estimate_mean_spacing(cloud.points, k, callback);
 }
 
 /// Ratio of the default global PSS support to estimate_mean_spacing(points, 6): about 30 samples in the
@@ -23,8 +27,8 @@ constexpr double default_pss_scale_factor = 3.0;
 /// Default per-point radius factor (radius of sample i = factor x distance to its 16th neighbour).
 constexpr double default_pss_radius_factor = 1.5;
 
-/// default_pss_scale_factor x estimate_mean_spacing(points, 6).
-double default_pss_scale(const std::vector<Vector3>& points);
+/// default_pss_scale_factor x estimate_mean_spacing(points, 6, callback).
+double default_pss_scale(const std::vector<Vector3>& points, const std::function<bool(double)>& callback = {});
 
 }  // namespace pmorph
 

@@ -33,6 +33,7 @@ Oriented_point_cloud load_points(Context& ctx, const std::string& path, const In
   }
   read.require_normals = options.require_normals;
   read.estimate_normals = options.estimate_normals;
+  read.max_points = options.max_points;
   read.seed = ctx.seed;
   read.callback = ctx.progress("reading");
   Read_report report;

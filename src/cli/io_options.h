@@ -19,6 +19,8 @@ struct Input_options {
   bool require_normals = false;
   /// Not a flag: a command that does not need normals (info) sets it to false to skip the estimation.
   bool estimate_normals = true;
+  /// Not an option here: the budget of a sampled mesh input, set from --max-points by the commands that have it.
+  std::size_t max_points = Read_options().max_points;
 };
 void add_input_options(CLI::App& sub, Input_options& options);
 

@@ -1,4 +1,5 @@
-// pmorph <command> [options]: exit status 0 on success, 1 on bad input, 2 on bad usage.
+// pmorph <command> [options]: exit status 0 on success, 1 on bad input, 2 on bad usage, 130 when
+// interrupted (SIGINT).
 #include "cli.h"
 
 #include <tbb/global_control.h>
@@ -74,6 +75,9 @@ int main(int argc, char** argv) {
   } catch (const Usage_error& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;
+  } catch (const pmorph::Operation_cancelled& e) {  // SIGINT during reading, sampling, a surface's set-up...
+    std::cerr << "warning: interrupted (" << e.what() << "), nothing written\n";
+    return 130;
   } catch (const pmorph::Input_error& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;

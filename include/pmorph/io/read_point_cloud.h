@@ -30,8 +30,9 @@ struct Read_options {
   std::uint64_t seed = 0;
   /// Mesh sampling refuses (Parameter_error) a spacing that would produce more points than this.
   std::size_t max_points = 50'000'000;
-  /// Progress and cancellation of the long steps (sampling, normal estimation); returning false stops with
-  /// an Input_error saying so.
+  /// Progress and cancellation: loading and parsing (polled every few MB and every 65536 lines or
+  /// elements), mesh sampling, normal estimation (CGAL's jet fit; its MST orientation takes no callback and
+  /// is polled before and after). Returning false stops with Operation_cancelled; nothing is returned.
   Progress_callback callback;
 };
 
@@ -61,15 +62,17 @@ struct Read_report {
 /// Normals read from a file are normalised. Throws Input_error, naming the file and the line (text formats) or
 /// element (binary), for a missing or unreadable file, an unknown extension, an empty cloud, a malformed or
 /// truncated file, a header whose counts do not match the data, non-numeric tokens, non-finite coordinates,
-/// zero or non-finite normals, and missing normals when `require_normals` is set. Memory is only reserved
-/// for what the file's size can actually hold, whatever a header claims.
+/// zero or non-finite normals, and missing normals when `require_normals` is set; Operation_cancelled when
+/// `options.callback` stops it. Memory is only reserved for what the file's size can actually hold,
+/// whatever a header claims.
 Oriented_point_cloud read_point_cloud(const std::string& path, const Read_options& options = {},
                                       Read_report* report = nullptr);
 
 /// \ingroup PkgPmorphIO
 /// Estimates normals of `cloud` with a jet fit over `k` neighbours and orients them with CGAL's minimum
 /// spanning tree. Returns how many normals the MST could not orient (they keep the jet fit's sign).
-/// Throws Input_error when the cloud has fewer than 3 points, and when `callback` stops the work.
+/// Throws Input_error when the cloud has fewer than 3 points, Operation_cancelled when `callback` stops the
+/// work (the cloud's normals are then unchanged).
 std::size_t estimate_and_orient_normals(Oriented_point_cloud& cloud, unsigned int k = 18,
                                         const Progress_callback& callback = {});
 

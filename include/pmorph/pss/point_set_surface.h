@@ -5,6 +5,7 @@
 #include <pmorph/point_cloud.h>
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,6 +51,10 @@ struct Pss_parameters {
   double apss_beta = 1.0;     ///< APSS spherical parameter: 0 plane-like, 1 full sphere
   double rimls_sigma_n = 0.8; ///< RiMLS normal residual
   double rimls_sigma_r = 0.0; ///< RiMLS spatial residual, relative to the local support (0: 0.5)
+  /// Progress of the construction (the grid, the default scale's neighbour search or the per-point radii);
+  /// returning false stops it within a few ms with Operation_cancelled. Not kept: parameters() of a built
+  /// surface has none.
+  std::function<bool(double)> callback;
 };
 
 /// Common interface of the PointSetSurface models (SPSS, APSS, RiMLS, IMLS). Every query is const and safe
@@ -84,7 +89,8 @@ class Point_set_surface {
 
 /// Builds a model of the given kind on `cloud` (which needs normals; they are normalised). Throws
 /// Input_error on an empty cloud, missing or zero normals, non-finite points; Parameter_error on a negative
-/// scale or other out-of-range parameter. The models are declared in pmorph/pss/{spss,apss,rimls,imls}.h.
+/// scale or other out-of-range parameter; Operation_cancelled when `parameters.callback` stops it. The
+/// models are declared in pmorph/pss/{spss,apss,rimls,imls}.h.
 std::unique_ptr<Point_set_surface> make_point_set_surface(Surface_kind kind, Oriented_point_cloud cloud,
                                                           const Pss_parameters& parameters);
 

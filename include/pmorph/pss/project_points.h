@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <iterator>
+#include <memory>
 #include <type_traits>
 #include <vector>
 
@@ -117,9 +118,16 @@ bool project_points(const PointRange& points, Surface_kind kind, OutputIterator 
                     const NamedParameters& np = CGAL::parameters::default_values()) {
   using CGAL::parameters::choose_parameter;
   using CGAL::parameters::get_parameter;
-  const Pss_parameters parameters =
+  Pss_parameters parameters =
       choose_parameter(get_parameter(np, internal_np::pss_parameters_t_value), Pss_parameters());
-  const auto surface = make_point_set_surface(kind, internal::oriented_cloud_from_range(points, np), parameters);
+  if (!parameters.callback)
+    parameters.callback = choose_parameter(get_parameter(np, CGAL::internal_np::callback), Progress_callback());
+  std::unique_ptr<Point_set_surface> surface;
+  try {
+    surface = make_point_set_surface(kind, internal::oriented_cloud_from_range(points, np), parameters);
+  } catch (const Operation_cancelled&) {
+    return false;
+  }
   return project_points<ConcurrencyTag>(points, *surface, out, np);
 }
 

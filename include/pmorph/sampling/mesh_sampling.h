@@ -27,8 +27,11 @@ struct Mesh_sampling_options {
   /// uniform and slower).
   double oversampling = 5;
   std::uint64_t seed = 0;
-  /// Parameter_error when the spacing would give more samples than this.
+  /// Memory budget: Parameter_error, before any work, when the spacing would give more samples than this;
+  /// the message gives the estimate in samples, candidates and bytes (about 540 bytes per sample with the
+  /// default oversampling).
   std::size_t max_points = 50'000'000;
+  /// Progress (fraction done); returning false stops the work within a few ms: Operation_cancelled.
   Progress_callback callback;
 };
 
@@ -55,7 +58,7 @@ struct Mesh_sampling_report {
 /// exactly on a triangle with that triangle's normal. Deterministic for a given seed, whatever the thread
 /// count. Throws Parameter_error for a non-positive or non-finite spacing or oversampling < 1, or too many
 /// points; Input_error when the soup has no non-degenerate triangle, non-finite vertices or indices out of
-/// range, and when the callback stops the work.
+/// range; Operation_cancelled when the callback stops the work.
 Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_sampling_options& options = {},
                                           Mesh_sampling_report* report = nullptr);
 

@@ -34,7 +34,9 @@ int run(Context& ctx, const Sequence_options& o, const std::string& name, Morpho
         const std::function<Morphology_sequence(const Oriented_point_cloud&, double)>& make_sequence) {
   check_output_path(o.output);
   parameters.surface = surface_kind_from_string(o.surface, "--surface");
-  const Oriented_point_cloud cloud = load_points(ctx, o.input, o.in);
+  Input_options in = o.in;
+  in.max_points = o.max_points;
+  const Oriented_point_cloud cloud = load_points(ctx, o.input, in);
   if (!cloud.has_normals()) throw Input_error(o.input + ": the points have no normals");
   const double diagonal = bbox_diagonal(cloud);
   const Morphology_sequence sequence = make_sequence(cloud, diagonal);

@@ -42,7 +42,7 @@ Oriented_point_cloud run(Context& ctx, const Point_set_surface& surface, const A
   parameters.callback = ctx.progress(label);
   Oriented_point_cloud result;
   const Morphology_report report = sample_morphology(surface, element, side, parameters, result);
-  if (report.status == Morphology_status::cancelled) throw Input_error("demo: interrupted");
+  if (report.status == Morphology_status::cancelled) throw Operation_cancelled("demo: " + label + " cancelled");
   ctx.report[label] = {{"points", report.number_of_points},
                        {"projections", report.number_of_projections},
                        {"projections_per_second", report.projections_per_second},
@@ -65,8 +65,10 @@ const bool registered = register_command(
          Mesh_sampling_options sampling;
          sampling.spacing = 0.01;  // ~30k points on the 1.35-diagonal bracket
          sampling.seed = ctx.seed;
+         sampling.callback = ctx.progress("sampling");
          const Oriented_point_cloud input = sample_triangle_soup(bracket, sampling);
          Pss_parameters pss;
+         pss.callback = ctx.progress("surface");
          const auto surface = make_point_set_surface(Surface_kind::apss, input, pss);
 
          // A ball of radius 0.08 > half the slot width (0.0625) closes the slot; the cube erosion keeps

@@ -27,6 +27,7 @@ Command make_command(Morphology_side side) {
               check_output_path(o->output);
               const Size_value size = parse_size(o->size, "--size");
               const Surface_kind kind = surface_kind_from_string(o->surface, "--surface");
+              o->in.max_points = o->max_points;
               Oriented_point_cloud cloud = load_points(ctx, o->input, o->in);
               if (!cloud.has_normals()) throw Input_error(o->input + ": the points have no normals");
               const double diagonal = bbox_diagonal(cloud);
@@ -45,6 +46,7 @@ Command make_command(Morphology_side side) {
               const Any_structuring_element element = load_structuring_element(ctx, o->element, s, o->in, "--se");
 
               const auto start = std::chrono::steady_clock::now();
+              pss.callback = ctx.progress("surface");
               const auto surface = make_point_set_surface(kind, cloud, pss);
               Oriented_point_cloud result;
               const Morphology_report report = sample_morphology(*surface, element, side, parameters, result);

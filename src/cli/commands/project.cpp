@@ -76,12 +76,13 @@ const bool registered = register_command(
          const Surface_kind kind = surface_kind_from_string(o->surface, "--surface");
 
          const auto start = std::chrono::steady_clock::now();
+         prm.callback = ctx.progress("surface");
          const auto surface = make_point_set_surface(kind, cloud, prm);
          std::vector<Surface_projection> projected;
          projected.reserve(cloud.size());
          if (!project_points<CGAL::Parallel_if_available_tag>(cloud.points, *surface, std::back_inserter(projected),
                                                              CGAL::parameters::callback(ctx.progress("projecting"))))
-           throw Input_error("interrupted");
+           throw Operation_cancelled("projection cancelled");
          const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
          Oriented_point_cloud result;

@@ -13,6 +13,7 @@ namespace {
 struct Sample_options {
   std::string input, output, spacing = "0.5%";
   double oversampling = 5;
+  std::size_t max_points = Mesh_sampling_options().max_points;
   Output_options out;
 };
 
@@ -29,6 +30,10 @@ const bool registered = register_command(
                       "Candidates per sample before the elimination (more: more uniform, slower)")
            ->capture_default_str()
            ->check(CLI::Range(1.0, 100.0));
+       sub.add_option("--max-points", options->max_points,
+                      "Memory budget: refuse, before any work, a spacing that would give more samples than this")
+           ->capture_default_str()
+           ->check(CLI::PositiveNumber);
        add_output_options(sub, options->out);
        return std::function<int(Context&)>([options](Context& ctx) {
          check_output_path(options->output);
@@ -41,6 +46,7 @@ const bool registered = register_command(
          else
            sampling.spacing = spacing.value;
          sampling.oversampling = options->oversampling;
+         sampling.max_points = options->max_points;
          sampling.seed = ctx.seed;
          sampling.callback = ctx.progress("sampling");
          Mesh_sampling_report report;
@@ -54,6 +60,7 @@ const bool registered = register_command(
          ctx.report["parameters"] = {{"spacing", report.spacing},
                                      {"spacing_given", spacing.str()},
                                      {"oversampling", options->oversampling},
+                                     {"max_points", options->max_points},
                                      {"seed", ctx.seed}};
          ctx.report["candidates"] = report.candidates;
          ctx.report["sampling_seconds"] = seconds;

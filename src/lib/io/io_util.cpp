@@ -11,7 +11,7 @@
 
 namespace pmorph::io_internal {
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, const Progress_callback& callback) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) fail(path, std::string("cannot open: ") + std::strerror(errno));
   if (S_ISDIR(info.st_mode)) fail(path, "is a directory, not a file");
@@ -20,7 +20,15 @@ std::string read_file(const std::string& path) {
   std::string bytes;
   // Sized from the file system, not from anything written inside the file; grows if the file does.
   bytes.resize(static_cast<std::size_t>(std::max<off_t>(info.st_size, 0)));
-  std::size_t got = bytes.empty() ? 0 : std::fread(bytes.data(), 1, bytes.size(), file.get());
+  // Chunks of 4 MB: a few ms each from the page cache, ~40 ms from a 100 MB/s disk, between two polls.
+  constexpr std::size_t chunk = std::size_t(4) << 20;
+  std::size_t got = 0;
+  while (got < bytes.size()) {
+    report_progress(callback, double(got) / double(bytes.size()), path);
+    const std::size_t n = std::fread(bytes.data() + got, 1, std::min(chunk, bytes.size() - got), file.get());
+    got += n;
+    if (n == 0) break;
+  }
   bytes.resize(got);
   char buffer[1 << 16];
   while (std::size_t n = std::fread(buffer, 1, sizeof buffer, file.get())) bytes.append(buffer, n);

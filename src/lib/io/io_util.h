@@ -4,6 +4,7 @@
 #define PMORPH_SRC_LIB_IO_IO_UTIL_H
 
 #include <pmorph/error.h>
+#include <pmorph/internal/parallel.h>
 #include <pmorph/point_cloud.h>
 #include <pmorph/triangle_soup.h>
 
@@ -15,8 +16,18 @@
 
 namespace pmorph::io_internal {
 
-/// The whole file. Input_error when it is missing, a directory or unreadable.
-std::string read_file(const std::string& path);
+/// Reports `fraction` to `callback` (when there is one); Operation_cancelled naming `path` when it asks to
+/// stop.
+inline void report_progress(const Progress_callback& callback, double fraction, const std::string& path) {
+  if (callback && !callback(fraction)) throw Operation_cancelled(path + ": reading cancelled");
+}
+
+/// The readers poll their callback every this many lines or elements (about 10 ms of parsing).
+constexpr std::size_t items_between_polls = std::size_t(1) << 16;
+
+/// The whole file. Input_error when it is missing, a directory or unreadable. Read in chunks of a few MB,
+/// with `callback` told the fraction read before each (Operation_cancelled when it stops).
+std::string read_file(const std::string& path, const Progress_callback& callback = {});
 
 /// Lower-case extension with its dot (".ply"), empty when there is none.
 std::string extension(const std::string& path);
@@ -77,6 +88,8 @@ class Tokenizer {
     return pos_ >= text_.size();
   }
   std::size_t line() const { return line_; }
+  /// Offset of the next character in the text.
+  std::size_t position() const { return pos_; }
 
  private:
   void skip(bool cross_lines) {
@@ -138,11 +151,15 @@ struct Ply_data {
   bool has_normals = false;
   std::vector<std::vector<std::size_t>> faces;
 };
-/// Parses a PLY file held in `bytes`. `want_faces` keeps the face lists (for meshes).
-Ply_data parse_ply(const std::string& path, const std::string& bytes, bool want_faces);
+/// Parses a PLY file held in `bytes`. `want_faces` keeps the face lists (for meshes). `callback` gets the
+/// fraction of the bytes parsed every items_between_polls elements (Operation_cancelled when it stops).
+Ply_data parse_ply(const std::string& path, const std::string& bytes, bool want_faces,
+                   const Progress_callback& callback = {});
 
-/// Parses XYZ/PWN text (`x y z` or `x y z nx ny nz` lines); `has_normals` tells which.
-Oriented_point_cloud parse_xyz(const std::string& path, const std::string& text, bool& has_normals);
+/// Parses XYZ/PWN text (`x y z` or `x y z nx ny nz` lines); `has_normals` tells which. `callback` as for
+/// parse_ply, every items_between_polls lines.
+Oriented_point_cloud parse_xyz(const std::string& path, const std::string& text, bool& has_normals,
+                               const Progress_callback& callback = {});
 
 /// Parses a mesh file held in `bytes`; `ext` (".off", ".obj", ".stl", ".ply") chooses the format.
 Triangle_soup parse_triangle_soup(const std::string& path, const std::string& ext, const std::string& bytes);

@@ -6,6 +6,8 @@
 #include <CGAL/mst_orient_normals.h>
 #include <CGAL/property_map.h>
 
+#include <atomic>
+#include <functional>
 #include <tuple>
 
 namespace pmorph {
@@ -23,8 +25,11 @@ std::size_t estimate_and_orient_normals(Oriented_point_cloud& cloud, unsigned in
   }
   CGAL::Nth_of_tuple_property_map<0, Item> point_map;
   CGAL::Nth_of_tuple_property_map<1, Item> normal_map;
-  // Progress: the jet fit is most of the time; the MST has no callback of its own.
-  bool stopped = false;
+  // Progress: the jet fit is most of the time. CGAL 5.5's mst_orient_normals takes no callback (its
+  // named parameters have none), so the orientation is polled only before and after.
+  // CGAL builds its kd-tree before the jet fit's first report: poll once before that too.
+  std::atomic<bool> stopped{callback && !callback(0.0)};
+  if (stopped) throw Operation_cancelled("normal estimation cancelled");
   std::function<bool(double)> jet_callback;
   if (callback)
     jet_callback = [&](double f) {
@@ -33,11 +38,12 @@ std::size_t estimate_and_orient_normals(Oriented_point_cloud& cloud, unsigned in
     };
   CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(
       items, k, CGAL::parameters::point_map(point_map).normal_map(normal_map).callback(jet_callback));
-  if (stopped) throw Input_error("normal estimation interrupted");
+  if (stopped || (callback && !callback(0.8))) throw Operation_cancelled("normal estimation cancelled");
   // mst_orient_normals reorders the range (oriented first); the index restores the input order.
   auto first_unoriented =
       CGAL::mst_orient_normals(items, k, CGAL::parameters::point_map(point_map).normal_map(normal_map));
   const std::size_t unoriented = static_cast<std::size_t>(items.end() - first_unoriented);
+  if (callback && !callback(1.0)) throw Operation_cancelled("normal estimation cancelled");
   cloud.normals.assign(cloud.size(), Vector3::Zero());
   for (const Item& item : items) {
     const Kernel::Vector_3& n = std::get<1>(item);
@@ -47,7 +53,6 @@ std::size_t estimate_and_orient_normals(Oriented_point_cloud& cloud, unsigned in
     // rather than a zero one, which every consumer would have to special-case.
     cloud.normals[std::get<2>(item)] = length > 0 && std::isfinite(length) ? Vector3(v / length) : Vector3(0, 0, 1);
   }
-  if (callback && !callback(1.0)) throw Input_error("normal estimation interrupted");
   return unoriented;
 }
 

@@ -111,7 +111,8 @@ class Binary_cursor {
 
 }  // namespace
 
-Ply_data parse_ply(const std::string& path, const std::string& bytes, bool want_faces) {
+Ply_data parse_ply(const std::string& path, const std::string& bytes, bool want_faces,
+                   const Progress_callback& callback) {
   if (bytes.empty()) fail(path, "empty file");
   // --- header: lines up to "end_header", each ended by \n (or \r\n).
   std::size_t pos = 0, line_number = 0;
@@ -234,6 +235,8 @@ Ply_data parse_ply(const std::string& path, const std::string& bytes, bool want_
     if (is_face && face_list >= 0) data.faces.reserve(affordable(e));
     values.assign(e.properties.size(), 0.0);
     for (std::uint64_t k = 0; k < e.count; ++k) {
+      if (k % items_between_polls == 0)
+        report_progress(callback, double(binary ? cursor.position() : tokens.position()) / double(bytes.size()), path);
       bool first_value = true;
       auto where = [&]() {
         std::string s = e.name + " " + std::to_string(k) + " of " + std::to_string(e.count);

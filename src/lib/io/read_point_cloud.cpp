@@ -14,14 +14,24 @@ Oriented_point_cloud read_point_cloud(const std::string& path, const Read_option
   Read_report& r = report ? *report : local;
   r = Read_report{};
   const std::string ext = io_internal::extension(path);
+  // Progress: loading the bytes, then parsing them, then (when the file has no normals) their estimation,
+  // which takes most of the time when it happens.
+  const bool may_estimate = options.estimate_normals && !options.require_normals;
+  const double read_end = may_estimate ? 0.25 : 1.0;
+  auto part = [&](double begin, double end) -> Progress_callback {
+    if (!options.callback) return {};
+    return [&options, begin, end](double f) { return options.callback(begin + (end - begin) * f); };
+  };
   Oriented_point_cloud cloud;
   if (ext == ".ply") {
-    io_internal::Ply_data ply = io_internal::parse_ply(path, io_internal::read_file(path), false);
+    io_internal::Ply_data ply = io_internal::parse_ply(path, io_internal::read_file(path, part(0, 0.3 * read_end)),
+                                                       false, part(0.3 * read_end, read_end));
     cloud = std::move(ply.cloud);
     r.format = "ply " + ply.format;
     r.normals_in_file = ply.has_normals;
   } else if (ext == ".xyz" || ext == ".pwn") {
-    cloud = io_internal::parse_xyz(path, io_internal::read_file(path), r.normals_in_file);
+    cloud = io_internal::parse_xyz(path, io_internal::read_file(path, part(0, 0.3 * read_end)), r.normals_in_file,
+                                   part(0.3 * read_end, read_end));
     r.format = ext.substr(1);
   } else if (ext == ".off" || ext == ".obj" || ext == ".stl") {
     Triangle_soup soup = read_triangle_soup(path);
@@ -51,13 +61,17 @@ Oriented_point_cloud read_point_cloud(const std::string& path, const Read_option
     if (options.require_normals) fail(path, "the file has no normals (nx ny nz) and normals are required");
     if (options.estimate_normals) {
       try {
-        r.normals_unoriented = estimate_and_orient_normals(cloud, options.normal_neighbors, options.callback);
+        r.normals_unoriented = estimate_and_orient_normals(cloud, options.normal_neighbors, part(read_end, 1.0));
       } catch (const Input_error& e) {
         fail(path, e.what());
+      } catch (const Operation_cancelled&) {
+        throw Operation_cancelled(path + ": normal estimation cancelled");
       }
       r.normals_estimated = true;
     }
   }
+  // Sampling and normal estimation report their own end; a point file read as it is ends here.
+  if (!r.sampled_from_mesh && !r.normals_estimated) io_internal::report_progress(options.callback, 1.0, path);
   r.points = cloud.size();
   return cloud;
 }

@@ -1,15 +1,21 @@
 // The XYZ / PWN reader: one point a line, 3 or 6 numbers, the same on every line.
 #include "io_util.h"
 
+#include <algorithm>
+
 namespace pmorph::io_internal {
 
-Oriented_point_cloud parse_xyz(const std::string& path, const std::string& text, bool& has_normals) {
+Oriented_point_cloud parse_xyz(const std::string& path, const std::string& text, bool& has_normals,
+                               const Progress_callback& callback) {
   Tokenizer tokens(text, 0, 1, false);
   Oriented_point_cloud cloud;
   // No reservation: nothing in an XYZ file announces a count, and growth is amortised.
   int columns = 0;  // 3 or 6, fixed by the first point line
   double v[7];
+  std::size_t lines = 0;
   do {
+    if (lines++ % items_between_polls == 0)
+      report_progress(callback, double(tokens.position()) / double(std::max<std::size_t>(1, text.size())), path);
     if (!tokens.skip_blank_lines()) break;
     std::string_view token;
     int n = 0;

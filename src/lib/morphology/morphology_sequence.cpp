@@ -2,12 +2,14 @@
 #include <pmorph/morphology/morphology_sequence.h>
 
 #include <pmorph/error.h>
+#include <pmorph/mean_spacing.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <sstream>
 
 namespace pmorph {
 
@@ -84,16 +86,9 @@ Morphology_sequence_report apply_morphology_sequence(const Oriented_point_cloud&
   double smallest_scale = std::numeric_limits<double>::infinity();
   for (const Elementary_step& s : steps) smallest_scale = std::min(smallest_scale, scale_of(*s.element));
 
-  Pss_parameters pss;
-  pss.scale = parameters.pss_scale;
-  std::unique_ptr<Point_set_surface> surface = make_point_set_surface(parameters.surface, input, pss);
-
   Morphology_sequence_report report;
-  // Sec. 3.5: σ_p is fixed once, from the input's support and the element, and inherited by every step.
-  report.spacing = parameters.spacing > 0 ? parameters.spacing
-                                          : morphological_spacing(surface->support(), smallest_scale);
-
-  // Progress: each elementary step gets an equal share, 80 % of it for the dilation/erosion, 20 % for Σ.
+  // Progress: each elementary step gets an equal share, 80 % of it for the dilation/erosion, 20 % for Σ;
+  // the point set surfaces (quick next to a step) report the fraction at which they are built.
   bool cancelled = false;
   const double share = 1.0 / double(steps.size());
   auto sub_callback = [&](double begin, double width) -> Progress_callback {
@@ -103,6 +98,43 @@ Morphology_sequence_report apply_morphology_sequence(const Oriented_point_cloud&
       return !cancelled;
     };
   };
+  auto cancelled_report = [&](const std::string& message) {
+    output = Morphological_samples();
+    report.status = Morphology_status::cancelled;
+    report.message = message;
+    report.seconds = seconds_since(start);
+    return report;
+  };
+
+  Pss_parameters pss;
+  pss.scale = parameters.pss_scale;
+  pss.callback = sub_callback(0.0, 0.0);
+  std::unique_ptr<Point_set_surface> surface;
+  try {
+    surface = make_point_set_surface(parameters.surface, input, pss);
+  } catch (const Operation_cancelled&) {
+    return cancelled_report("the point set surface of the input: cancelled");
+  }
+  // Sec. 3.5: σ_p is fixed once, from the input's support and the element, and inherited by every step.
+  report.spacing = parameters.spacing > 0 ? parameters.spacing
+                                          : morphological_spacing(surface->support(), smallest_scale);
+  // Every step after the first works on the point set surface of the previous result. When the samples are
+  // isolated at the scale of the element (4 points 5 apart, a ball of 0.1), their dilations and erosions are
+  // separate caps around each sample, not a surface, and the next step's surface and the sequence's result
+  // mean nothing: refuse, rather than return a few points around some of the samples. The automatic PSS
+  // support is default_pss_scale_factor times the mean spacing; a given one says nothing about it.
+  if (steps.size() > 1) {
+    const double mean_spacing = parameters.pss_scale > 0 ? estimate_mean_spacing(input)
+                                                         : surface->support() / default_pss_scale_factor;
+    if (smallest_scale < mean_spacing / 4) {
+      std::ostringstream message;
+      message << "element scale: " << smallest_scale << " is too small for the input, whose samples are "
+              << mean_spacing << " apart (mean distance to their 6 nearest neighbours, more than 4 times the "
+              << "scale): the dilations and erosions of isolated samples do not join into a surface for the next "
+              << "step to work on; use an element of scale >= " << mean_spacing / 4 << " or a denser cloud";
+      throw Parameter_error(message.str());
+    }
+  }
 
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const Elementary_step& step = steps[k];
@@ -169,7 +201,14 @@ Morphology_sequence_report apply_morphology_sequence(const Oriented_point_cloud&
       break;
     }
     // The next operator works on the surface of Σ(Π), with its own automatic support.
-    surface = make_point_set_surface(parameters.surface, sigma.cloud, Pss_parameters());
+    Pss_parameters next;
+    next.callback = sub_callback((k + 1) * share, 0.0);
+    try {
+      surface = make_point_set_surface(parameters.surface, sigma.cloud, next);
+    } catch (const Operation_cancelled&) {
+      return cancelled_report("step " + std::to_string(k + 2) + ": the point set surface of step " +
+                              std::to_string(k + 1) + "'s result: cancelled");
+    }
   }
   report.seconds = seconds_since(start);
   return report;

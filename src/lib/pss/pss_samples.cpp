@@ -14,6 +14,17 @@ namespace pmorph::internal {
 
 Pss_samples::Pss_samples(Oriented_point_cloud cloud, const Pss_parameters& parameters)
     : cloud_(std::move(cloud)), parameters_(parameters) {
+  // The callback serves the construction only: a built surface does not call it (nor keep what it captures).
+  const std::function<bool(double)> callback = std::move(parameters_.callback);
+  parameters_.callback = nullptr;
+  auto poll = [&](double fraction) {
+    if (callback && !callback(fraction)) throw Operation_cancelled("point set surface: construction cancelled");
+  };
+  // Progress: the grid 0-10 %, the default scale or the per-point radii 10-100 %.
+  auto part = [&](double begin) -> Progress_callback {
+    if (!callback) return {};
+    return [&callback, begin](double f) { return callback(begin + (1 - begin) * f); };
+  };
   if (cloud_.empty()) throw Input_error("point set surface: the point cloud is empty");
   if (!cloud_.has_normals()) throw Input_error("point set surface: the point cloud has no normals");
   for (std::size_t i = 0; i < cloud_.size(); ++i) {
@@ -33,11 +44,13 @@ Pss_samples::Pss_samples(Oriented_point_cloud cloud, const Pss_parameters& param
   if (!(parameters_.rimls_sigma_n > 0)) throw Parameter_error("rimls_sigma_n: must be positive");
   if (!(parameters_.rimls_sigma_r >= 0)) throw Parameter_error("rimls_sigma_r: must be positive (or 0 for the default)");
 
+  poll(0.0);
   grid_ = Neighbor_search(cloud_.points);
+  poll(0.1);
   normals_.resize(cloud_.size());
   for (std::size_t s = 0; s < cloud_.size(); ++s) normals_[s] = cloud_.normals[grid_.index_of_slot(s)];
   if (!parameters_.per_point_radii) {
-    if (parameters_.scale == 0) parameters_.scale = default_pss_scale(cloud_.points);
+    if (parameters_.scale == 0) parameters_.scale = default_pss_scale(cloud_.points, part(0.1));
     support_ = parameters_.scale;
     if (!(support_ > 0))  // every sample at the same place
       throw Input_error("point set surface: cannot derive a kernel scale (all points coincide); give one");
@@ -48,12 +61,13 @@ Pss_samples::Pss_samples(Oriented_point_cloud cloud, const Pss_parameters& param
   const std::size_t n = cloud_.size();
   const std::size_t k = std::min<std::size_t>(std::size_t(parameters_.radius_neighbors), n - 1);
   radii_.assign(n, 0);
-  parallel_for_each_index<CGAL::Parallel_if_available_tag>(n, [&](std::size_t s) {
+  const bool done = parallel_for_each_index<CGAL::Parallel_if_available_tag>(n, [&](std::size_t s) {
     thread_local std::vector<std::size_t> indices;
     thread_local std::vector<double> d2;
     grid_.k_nearest(grid_.slot_point(s), k + 1, indices, d2);  // the sample itself comes first
     radii_[s] = parameters_.scale * std::sqrt(d2.back());
-  });
+  }, part(0.1));
+  if (!done) throw Operation_cancelled("point set surface: construction cancelled");
   // A sample whose k neighbours coincide with it would have no support: give it the smallest positive one.
   double smallest = 0;
   for (double r : radii_)

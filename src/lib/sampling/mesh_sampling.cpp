@@ -8,11 +8,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace pmorph {
 
 namespace {
+
+// Working memory of the sampler, for the budget's estimate: per candidate its position (24 bytes), triangle
+// (8), weight (8), flag (1), two heap slots (16) and grid entry (point copy, two indices, cell share: ~40);
+// per sample the output point and normal (48) and its triangle (8).
+constexpr std::size_t bytes_per_candidate = 97;
+constexpr std::size_t bytes_per_sample = 56;
+// Candidates drawn between two polls of the callback (a few ms).
+constexpr std::size_t candidates_between_polls = std::size_t(1) << 16;
 
 /// Uniform double in [0, 1) from 53 random bits: the same on every standard library, unlike
 /// std::uniform_real_distribution.
@@ -108,18 +117,33 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
 
   // Hexagonal packing of spacing h: each sample covers sqrt(3)/2 h^2 of surface.
   const double target = 2.0 * area / (std::sqrt(3.0) * h * h);
-  if (!(target <= double(options.max_points)))
-    throw Parameter_error("spacing: " + std::to_string(h) + " would give about " + std::to_string(std::llround(std::min(target, 1e18))) +
-                          " samples, more than the limit of " + std::to_string(options.max_points));
+  if (!(target <= double(options.max_points))) {
+    // What the run would hold at its peak: per candidate its position, triangle, weight, flag, heap slots
+    // and grid entry; per sample the output point, normal and triangle.
+    const double candidates = std::max(1.0, options.oversampling) * target;
+    const double bytes = candidates * double(bytes_per_candidate) + target * double(bytes_per_sample);
+    char message[400];
+    std::snprintf(message, sizeof message,
+                  "max_points: spacing %g would give about %.3g samples from %.3g candidates (%.3g bytes, %.1f GB "
+                  "of working memory), more than the budget of %zu points; raise max_points (pmorph "
+                  "--max-points) or use a larger spacing",
+                  h, target, candidates, bytes, bytes / 1e9, options.max_points);
+    throw Parameter_error(message);
+  }
   const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(target)));
   const std::size_t m = std::max(n, static_cast<std::size_t>(std::ceil(options.oversampling * double(n))));
   r.candidates = m;
 
+  // Progress: candidates 0-10 %, their grid and weights 10-50 %, the elimination 50-100 %.
+  auto poll = [&](double fraction) {
+    if (options.callback && !options.callback(fraction)) throw Operation_cancelled("mesh sampling cancelled");
+  };
   // 1. Candidates, uniform by area.
   std::mt19937_64 rng(options.seed);
   std::vector<Vector3> candidates(m);
   std::vector<std::size_t> triangle_of(m);
   for (std::size_t i = 0; i < m; ++i) {
+    if (i % candidates_between_polls == 0) poll(0.1 * double(i) / double(m));
     double u = unit_random(rng) * area;
     std::size_t t = static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin());
     t = std::min(t, nt - 1);
@@ -139,6 +163,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
     return std::pow(1.0 - d / two_r_max, 8);
   };
   // Cells of the query diameter: a ball query scans few rows of few cells.
+  poll(0.1);
   const internal::Neighbor_search grid(candidates, two_r_max);
   auto for_each_neighbor = [&](std::size_t i, auto&& f) {
     grid.for_each_in_ball(candidates[i], two_r_max, [&](std::size_t j, double d2) {
@@ -146,12 +171,13 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
     });
   };
   std::vector<double> weights(m, 0.0);
-  Progress_callback first_half;
-  if (options.callback) first_half = [&](double f) { return options.callback(0.5 * f); };
+  Progress_callback weights_part;
+  if (options.callback) weights_part = [&](double f) { return options.callback(0.1 + 0.4 * f); };
+  poll(0.1);
   // Each weight is summed in the grid's (deterministic) order, whatever thread computes it.
   bool completed = internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(
-      m, [&](std::size_t i) { for_each_neighbor(i, [&](std::size_t, double d) { weights[i] += weight(d); }); }, first_half);
-  if (!completed) throw Input_error("mesh sampling interrupted");
+      m, [&](std::size_t i) { for_each_neighbor(i, [&](std::size_t, double d) { weights[i] += weight(d); }); }, weights_part);
+  if (!completed) throw Operation_cancelled("mesh sampling cancelled");
 
   std::vector<char> alive(m, 1);
   Max_heap heap(weights);
@@ -164,8 +190,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
       weights[j] -= weight(d);
       heap.decreased(j);
     });
-    if (options.callback && removed % 4096 == 0 && !options.callback(0.5 + 0.5 * double(removed) / double(to_remove)))
-      throw Input_error("mesh sampling interrupted");
+    if (removed % 4096 == 0) poll(0.5 + 0.5 * double(removed) / double(to_remove));
   }
 
   Oriented_point_cloud cloud;
@@ -176,7 +201,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
     cloud.push_back(candidates[i], normals[triangle_of[i]]);
     r.triangle_of_sample.push_back(triangle_of[i]);
   }
-  if (options.callback && !options.callback(1.0)) throw Input_error("mesh sampling interrupted");
+  poll(1.0);
   return cloud;
 }
 

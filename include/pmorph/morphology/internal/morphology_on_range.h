@@ -11,6 +11,7 @@
 #include <CGAL/boost/graph/named_params_helper.h>
 #include <CGAL/tags.h>
 
+#include <memory>
 #include <type_traits>
 #include <utility>
 
@@ -50,7 +51,16 @@ Morphology_report morphology_on_range(Morphology_side side, const PointRange& po
   parameters.parallel = std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value;
   parameters.projection = choose_parameter(get_parameter(np, internal_np::projection_parameters_t_value),
                                            Morphological_projection_parameters());
-  const auto surface = make_point_set_surface(kind, oriented_cloud_from_range(points, np), pss);
+  pss.callback = parameters.callback;
+  std::unique_ptr<Point_set_surface> surface;
+  try {
+    surface = make_point_set_surface(kind, oriented_cloud_from_range(points, np), pss);
+  } catch (const Operation_cancelled&) {
+    Morphology_report cancelled;
+    cancelled.status = Morphology_status::cancelled;
+    cancelled.message = "cancelled by the callback (point set surface)";
+    return cancelled;
+  }
   Oriented_point_cloud result;
   const Morphology_report report = sample_morphology(*surface, element, side, parameters, result);
   for (std::size_t i = 0; i < result.size(); ++i) {

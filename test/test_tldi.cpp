@@ -218,6 +218,48 @@ TEST(TldiCollision, EarlyRejectionAgreesWithTheFullTest) {
   EXPECT_LT(collisions, 75u);
 }
 
+// The benchmark's rho sweep answers every factor from one rasterization and one sweep over the tiles: each
+// factor must get what its own query gets (pixels, distance; and the answer when frames stop early), with
+// and without early rejection and in solid mode.
+TEST(TldiCollision, OneSweepOverSeveralFactorsEqualsOneQueryPerFactor) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> offset(-1.0, 1.0);
+  const pmorph::Splat_cloud a0 = sphere(Vector3::Zero(), 0.5, 6000), b0 = sphere(Vector3::Zero(), 0.35, 4000);
+  const std::vector<double> factors{1.0, 0.25, 0.05, 0.005};
+  std::size_t differing = 0;  // poses where the factors disagree (the sweep must not just copy one answer)
+  for (int pose = 0; pose < 30; ++pose) {
+    pmorph::Splat_cloud b = b0;
+    b.transform[3] = offset(random);
+    b.transform[7] = offset(random);
+    b.transform[11] = 0.2 * offset(random) - 0.6;
+    for (int mode = 0; mode < 4; ++mode) {
+      pmorph::Collision_options options;
+      options.early_rejection = mode != 1;
+      options.solid = mode == 2;
+      options.all_colliding_pixels = mode != 3;
+      const std::vector<pmorph::Collision_result> swept =
+          pmorph::collide_for_each_compression(a0, b, camera(96), factors, options);
+      ASSERT_EQ(swept.size(), factors.size());
+      std::size_t colliding = 0;
+      for (std::size_t k = 0; k < factors.size(); ++k) {
+        pmorph::Collision_options single = options;
+        single.compression_factor = factors[k];
+        const pmorph::Collision_result one = pmorph::collide(a0, b, camera(96), single);
+        EXPECT_EQ(swept[k].collides, one.collides) << "pose " << pose << " mode " << mode << " rho " << factors[k];
+        colliding += one.collides;
+        if (mode == 3) continue;  // a frame stopping early keeps some colliding pixel, not a fixed one
+        EXPECT_EQ(swept[k].colliding_pixels, one.colliding_pixels) << "pose " << pose << " mode " << mode;
+        ASSERT_EQ(swept[k].distance.has_value(), one.distance.has_value());
+        if (one.distance) {
+          EXPECT_EQ(*swept[k].distance, *one.distance) << "pose " << pose << " mode " << mode;
+        }
+      }
+      differing += colliding > 0 && colliding < factors.size();
+    }
+  }
+  EXPECT_GT(differing, 0u);
+}
+
 TEST(TldiCollision, SeveralSmallCloudsAgainstALargeOneInOnePass) {
   const pmorph::Splat_cloud large = sphere(Vector3::Zero(), 1.0, 30000);
   std::vector<pmorph::Splat_cloud> small{sphere(Vector3(-1.6, 0, 0), 0.3, 3000),  // apart

@@ -69,8 +69,10 @@ struct Collision_result {
 Collision_result collide(const Splat_cloud& a, const Splat_cloud& b, const Camera& camera,
                          const Collision_options& options = Collision_options());
 
-/// The same query for several compression factors from one rasterization (options.compression_factor is
-/// ignored): what the benchmark's rho sweep needs. Each result carries the shared build time.
+/// The same query for several compression factors from one rasterization and one sweep over the shared
+/// tiles (each tile's fragment lists and each pixel's layers are made once for all factors;
+/// options.compression_factor is ignored): what the benchmark's rho sweep needs. Each result carries the
+/// shared build time and the sweep's query time.
 std::vector<Collision_result> collide_for_each_compression(const Splat_cloud& a, const Splat_cloud& b,
                                                            const Camera& camera, const std::vector<double>& factors,
                                                            const Collision_options& options = Collision_options());

@@ -20,6 +20,11 @@ struct Collision_benchmark_options {
   std::vector<double> compression_factors{1.0, 0.5, 0.25, 0.1, 0.05, 0.01, 0.005};
   int resolution = 1024;
   bool baseline = true;             ///< the k-d tree rebuilt every frame, in the same run
+  /// Frames timed per distance for the runtime (Table 2, Fig. 10), spread over its rotations, each a
+  /// user's frame on all cores; the accuracy answers every case (cases in parallel, one thread each).
+  int timed_frames = 30;
+  /// Classify the surface test's wrong cases by ray casts against the exact meshes (misses CSV, table).
+  bool diagnose_misses = true;
   /// Build-time scaling and the dynamic-frame comparison, on the first model sampled at these sizes.
   std::vector<std::size_t> scaling_sizes{36000, 173000, 544000, 1000000, 2000000};
   /// Table 3 and the noise study use a reduced pose grid (this many steps per rotation).
@@ -38,9 +43,10 @@ struct Collision_benchmark_options {
 /// (collision_accuracy_<model>.csv: distance, cases, collisions, FN, FP per rho for the paper's surface
 /// test and for the solid mode, TLDI and k-d tree ms), the plots collision_fig8_accuracy.png and
 /// collision_fig10_runtime.png, collision_misses_<model>.csv (every case either test gets wrong at the main
-/// rho, with B's transform), collision_scaling.csv and collision_noise.csv. The exact ground truth of each pose grid is
+/// rho, with B's transform and, for the surface test's errors, what ray casts against the exact meshes show
+/// at the pixels: see the CSV header), collision_scaling.csv and collision_noise.csv. The exact ground truth of each pose grid is
 /// cached in collision_truth_<model>_<points>_<distances>x<steps>.txt and reused by later runs. Ground truth: exact triangle-triangle intersection of the two meshes
-/// (AABB tree of A against every triangle of B) or containment of one in the other
+/// (a walk of two bounding-box hierarchies down to exact triangle pairs, poses in parallel) or containment of one in the other
 /// (Side_of_triangle_mesh), i.e. CGAL::Polygon_mesh_processing::do_intersect plus the bounded-side test.
 /// Throws Input_error for unreadable models.
 void run_collision_benchmark(const Collision_benchmark_options& options, std::ostream& out);

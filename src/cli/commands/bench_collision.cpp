@@ -17,6 +17,7 @@ struct Bench_options {
   std::string parts = "accuracy,scaling,table3,noise";
   std::string resolutions = "256,512,1024";
   bool no_baseline = false;
+  bool no_diagnosis = false;
 };
 
 std::vector<double> parse_list(const std::string& text, const std::string& option) {
@@ -44,6 +45,12 @@ const bool registered = register_command(
        sub.add_option("--table3-resolutions", options->resolutions, "Resolutions of Table 3 (comma-separated)")
            ->capture_default_str();
        sub.add_flag("--no-baseline", options->no_baseline, "Skip the k-d tree baseline");
+       sub.add_option("--timed-frames", options->run.timed_frames,
+                      "Frames timed per distance (Table 2, Fig. 10); the accuracy answers every case")
+           ->capture_default_str()
+           ->check(CLI::PositiveNumber);
+       sub.add_flag("--no-diagnosis", options->no_diagnosis,
+                    "Skip the ray-cast classification of the wrong cases (misses CSV keeps the transforms)");
        return std::function<int(Context&)>([options](Context& ctx) {
          options->run.compression_factors = parse_list(options->rhos, "--rho");
          options->run.scaling_sizes.clear();
@@ -67,6 +74,7 @@ const bool registered = register_command(
            options->run.table3_resolutions.push_back(int(r));
          }
          options->run.baseline = !options->no_baseline;
+         options->run.diagnose_misses = !options->no_diagnosis;
          options->run.seed = ctx.seed;
          options->run.callback = ctx.progress("bench");
          std::ostringstream tables;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace pmorph {
 
@@ -72,14 +73,18 @@ struct Tile_result {
   std::size_t shared = 0, early = 0, layers_a = 0, layers_b = 0, built_a = 0, built_b = 0;
 };
 
-std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vector<const Splat_cloud*>& parts,
-                                           bool labelled, const Camera& camera, const Collision_options& options,
+/// `a` is rasterized by the call, unless it is null and `fixed_a` holds its tiles from an earlier call.
+std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal::Fixed_splat_cloud* fixed_a,
+                                           const std::vector<const Splat_cloud*>& parts, bool labelled,
+                                           const Camera& camera, const Collision_options& options,
                                            const std::vector<Compression_variant>& variants) {
   const Camera_view view(camera);
+  if (fixed_a && (fixed_a->width != camera.width || fixed_a->height != camera.height))
+    throw Parameter_error("camera: not the one the fixed cloud was rasterized with");
   for (const Compression_variant& v : variants)
     if (const double rho = v.compression_factor; !(rho >= 0) || !std::isfinite(rho)) throw Parameter_error("compression_factor: must be finite and >= 0");
   if (labelled && parts.size() > 64) throw Parameter_error("collide_many: at most 64 small clouds per pass");
-  a.validate("cloud A");
+  if (a) a->validate("cloud A");
   std::vector<internal::Splat_source> b_sources;
   std::vector<std::uint64_t> part_base{0};
   for (std::size_t k = 0; k < parts.size(); ++k) {
@@ -94,9 +99,9 @@ std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vec
   // Both clouds projected and counted per tile; only the tiles both touch are binned (the early rejection
   // of whole screen regions: elsewhere no pixel can see both clouds, so no fragment is ever made there).
   const auto build_start = std::chrono::steady_clock::now();
-  internal::Splat_tiles& fa = ws.a;
   internal::Splat_tiles& fb = ws.b;
-  fa.project(view, {source_of(a)}, options.parallel);
+  if (a) ws.a.project(view, {source_of(*a)}, options.parallel);
+  const internal::Splat_tiles& fa = a ? ws.a : fixed_a->tiles;
   fb.project(view, b_sources, options.parallel);
   const std::size_t tile_count = fa.tile_count();
   ws.active.assign(tile_count, 0);
@@ -106,137 +111,155 @@ std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vec
       ws.active[t] = 1;
       shared_tiles.push_back(std::uint32_t(t));
     }
-  fa.bin(&ws.active, options.parallel);
+  if (a) ws.a.bin(&ws.active, options.parallel);
   fb.bin(&ws.active, options.parallel);
   const double build_ms = milliseconds_since(build_start);
   const int w = camera.width;
 
+  // One sweep answers every variant: each shared tile's fragment lists and each pixel's layers are made
+  // once and compared under every (compression factor, solid) variant still undecided (a variant is
+  // settled once it found a collision and not every pixel is wanted). For a single variant this is the
+  // plain query.
+  const std::size_t variant_count = variants.size();
+  bool peel_once = options.early_rejection;
+  for (const Compression_variant& v : variants) peel_once = peel_once || v.solid;
+  std::vector<std::vector<Tile_result>> tile_results(variant_count, std::vector<Tile_result>(shared_tiles.size()));
+  const auto found = std::make_unique<std::atomic<bool>[]>(variant_count);
+  for (std::size_t v = 0; v < variant_count; ++v) found[v] = false;
+  std::atomic<std::size_t> settled{0};
+  auto all_settled = [&] { return !options.all_colliding_pixels && settled.load(std::memory_order_relaxed) == variant_count; };
+  const auto query_start = std::chrono::steady_clock::now();
+
+  // Two sorted, internally disjoint interval lists: advance the one ending first; adjacent pairs in depth
+  // order are all compared, so the smallest gap is found too.
+  auto merge = [&](double rho, auto&& next_a, auto&& next_b, bool& hit, std::uint64_t& hit_labels, double& best) {
+    Peeled_layer la, lb;
+    bool has_a = next_a(la), has_b = next_b(lb);
+    while (has_a && has_b) {
+      const Interval ia = compress(la, rho), ib = compress(lb, rho);
+      if (overlap(ia, ib)) {
+        hit = true;
+        if (!labelled) return;
+        hit_labels |= lb.labels;
+      } else {
+        best = std::min(best, gap(ia, ib));
+      }
+      if (ia.far_depth <= ib.far_depth)
+        has_a = next_a(la);
+      else
+        has_b = next_b(lb);
+    }
+  };
+  auto peel_all = [](const internal::Tile_fragments& f, int i, int j, internal::Fragment_labels l,
+                     std::vector<Peeled_layer>& out) {
+    out.clear();
+    Layer_peeler peeler(f.begin(i, j), f.end(i, j), l);
+    Peeled_layer layer;
+    while (peeler.next(layer)) out.push_back(layer);
+  };
+  // One variant at one pixel whose layers are in s.layers_a / s.layers_b when `peel_once`.
+  auto query_variant = [&](internal::Tile_scratch& s, const internal::Tile_fragments& ta,
+                           const internal::Tile_fragments& tb, int i, int j, double factor, std::size_t v,
+                           Tile_result& tr) {
+    const double rho = variants[v].compression_factor;
+    const bool solid = variants[v].solid;
+    ++tr.shared;
+    double best = std::numeric_limits<double>::infinity();
+    bool hit = false;
+    std::uint64_t hit_labels = 0;
+    std::size_t na = 0, nb = 0;
+    bool decided = false;
+    if (peel_once) {
+      // Sec. 6.2: the front layer of each cloud against the back layer of the other. The back layer is
+      // the last one peeled front to back, so the early answer is the full test's answer; the layers stay
+      // in `layers_a/layers_b` and are reused when the test does not decide ("already computed layers").
+      const std::vector<Peeled_layer>& layers_a = s.layers_a;
+      const std::vector<Peeled_layer>& layers_b = s.layers_b;
+      na = layers_a.size();
+      nb = layers_b.size();
+      const Interval ia = compress(layers_a.front(), rho), ib = compress(layers_b.front(), rho);
+      const Interval ia_back = compress(layers_a.back(), rho), ib_back = compress(layers_b.back(), rho);
+      if (solid && !labelled && (inside(layers_b, layers_a, rho) || inside(layers_a, layers_b, rho))) {
+        hit = decided = true;
+      } else if (options.early_rejection) {
+        if (!labelled && (overlap(ia, ib_back) || overlap(ib, ia_back))) {
+          hit = decided = true;
+        } else if (ia.near_depth > ib_back.far_depth) {  // all of A behind all of B here
+          best = ia.near_depth - ib_back.far_depth;
+          decided = true;
+        } else if (ib.near_depth > ia_back.far_depth) {
+          best = ib.near_depth - ia_back.far_depth;
+          decided = true;
+        }
+      }
+      if (decided && options.early_rejection) ++tr.early;
+      if (!decided) {
+        std::size_t ka = 0, kb = 0;
+        merge(
+            rho, [&](Peeled_layer& l) { return ka < layers_a.size() ? (l = layers_a[ka++], true) : false; },
+            [&](Peeled_layer& l) { return kb < layers_b.size() ? (l = layers_b[kb++], true) : false; }, hit,
+            hit_labels, best);
+      }
+    } else {
+      // Layers of both clouds on demand, merged in depth order: each layer of B meets only the layers of
+      // A it lies between, and the pixel stops at its first overlap.
+      Layer_peeler pa(ta.begin(i, j), ta.end(i, j)), pb(tb.begin(i, j), tb.end(i, j), labels);
+      merge(
+          rho, [&](Peeled_layer& l) { return pa.next(l) ? (++na, true) : false; },
+          [&](Peeled_layer& l) { return pb.next(l) ? (++nb, true) : false; }, hit, hit_labels, best);
+    }
+    na = std::min<std::size_t>(na, UINT16_MAX);
+    nb = std::min<std::size_t>(nb, UINT16_MAX);
+    tr.layers_a = std::max(tr.layers_a, na);
+    tr.layers_b = std::max(tr.layers_b, nb);
+    tr.built_a += na;
+    tr.built_b += nb;
+    tr.labels |= hit_labels;
+    tr.distance = std::min(tr.distance, double(float(best * factor)));
+    if (hit) {
+      tr.colliding.push_back(std::uint32_t(std::size_t(j) * w + i));
+      if (!found[v].exchange(true, std::memory_order_relaxed)) settled.fetch_add(1, std::memory_order_relaxed);
+    }
+  };
+  auto query_tiles = [&](std::size_t begin, std::size_t end) {
+    internal::Tile_scratch& scratch = ws.local();
+    for (std::size_t k = begin; k < end; ++k) {
+      for (std::size_t v = 0; v < variant_count; ++v) tile_results[v][k] = Tile_result();
+      if (all_settled()) continue;
+      if (a) fa.fragments(shared_tiles[k], scratch.a);
+      const internal::Tile_fragments& ta = a ? scratch.a : fixed_a->fragments[shared_tiles[k]];
+      const internal::Tile_fragments& tb = scratch.b;
+      fb.fragments(shared_tiles[k], scratch.b);
+      for (int j = ta.y0; j < ta.y1 && !all_settled(); ++j)
+        for (int i = ta.x0; i < ta.x1 && !all_settled(); ++i) {
+          if (ta.empty(i, j) || tb.empty(i, j)) continue;
+          if (peel_once) {
+            peel_all(ta, i, j, {}, scratch.layers_a);
+            peel_all(tb, i, j, labels, scratch.layers_b);
+          }
+          const double factor = view.ray_length_factor(i, j);
+          for (std::size_t v = 0; v < variant_count; ++v)
+            if (options.all_colliding_pixels || !found[v].load(std::memory_order_relaxed))
+              query_variant(scratch, ta, tb, i, j, factor, v, tile_results[v][k]);
+        }
+    }
+  };
+  if (options.parallel)
+    internal::chunked_for<CGAL::Parallel_if_available_tag>(shared_tiles.size(), query_tiles, {}, 1);
+  else
+    internal::chunked_for<CGAL::Sequential_tag>(shared_tiles.size(), query_tiles, {}, 1);
+  const double query_ms = milliseconds_since(query_start);
+
   std::vector<Collision_result> results;
-  std::vector<Tile_result> tile_results(shared_tiles.size());
-  for (const Compression_variant& variant : variants) {
-    const double rho = variant.compression_factor;
-    const bool solid = variant.solid;
+  for (std::size_t v = 0; v < variant_count; ++v) {
     Collision_result result;
     result.build_ms = build_ms;
+    result.query_ms = query_ms;
     result.points_drawn_a = fa.points_drawn();
     result.points_drawn_b = fb.points_drawn();
-    const auto query_start = std::chrono::steady_clock::now();
-    std::atomic<bool> found{false};
-
-    // Two sorted, internally disjoint interval lists: advance the one ending first; adjacent pairs in depth
-    // order are all compared, so the smallest gap is found too.
-    auto merge = [&](auto&& next_a, auto&& next_b, bool& hit, std::uint64_t& hit_labels, double& best) {
-      Peeled_layer la, lb;
-      bool has_a = next_a(la), has_b = next_b(lb);
-      while (has_a && has_b) {
-        const Interval ia = compress(la, rho), ib = compress(lb, rho);
-        if (overlap(ia, ib)) {
-          hit = true;
-          if (!labelled) return;
-          hit_labels |= lb.labels;
-        } else {
-          best = std::min(best, gap(ia, ib));
-        }
-        if (ia.far_depth <= ib.far_depth)
-          has_a = next_a(la);
-        else
-          has_b = next_b(lb);
-      }
-    };
-    auto peel_all = [](const internal::Tile_fragments& f, int i, int j, internal::Fragment_labels l,
-                       std::vector<Peeled_layer>& out) {
-      out.clear();
-      Layer_peeler peeler(f.begin(i, j), f.end(i, j), l);
-      Peeled_layer layer;
-      while (peeler.next(layer)) out.push_back(layer);
-    };
-    // Per pixel; returns false when the frame may stop (a collision, and not every pixel is wanted).
-    auto query_pixel = [&](internal::Tile_scratch& s, int i, int j, Tile_result& tr) {
-      const internal::Tile_fragments &ta = s.a, &tb = s.b;
-      if (ta.empty(i, j) || tb.empty(i, j)) return;
-      ++tr.shared;
-      const std::size_t pixel = std::size_t(j) * w + i;
-      const double factor = view.ray_length_factor(i, j);
-      double best = std::numeric_limits<double>::infinity();
-      bool hit = false;
-      std::uint64_t hit_labels = 0;
-      std::size_t na = 0, nb = 0;
-      bool decided = false;
-      if (options.early_rejection || solid) {
-        // Sec. 6.2: the front layer of each cloud against the back layer of the other. The back layer is
-        // the last one peeled front to back, so the early answer is the full test's answer; the layers stay
-        // in `layers_a/layers_b` and are reused when the test does not decide ("already computed layers").
-        std::vector<Peeled_layer>& layers_a = s.layers_a;
-        std::vector<Peeled_layer>& layers_b = s.layers_b;
-        peel_all(ta, i, j, {}, layers_a);
-        peel_all(tb, i, j, labels, layers_b);
-        na = layers_a.size();
-        nb = layers_b.size();
-        const Interval ia = compress(layers_a.front(), rho), ib = compress(layers_b.front(), rho);
-        const Interval ia_back = compress(layers_a.back(), rho), ib_back = compress(layers_b.back(), rho);
-        if (solid && !labelled && (inside(layers_b, layers_a, rho) || inside(layers_a, layers_b, rho))) {
-          hit = decided = true;
-        } else if (options.early_rejection) {
-          if (!labelled && (overlap(ia, ib_back) || overlap(ib, ia_back))) {
-            hit = decided = true;
-          } else if (ia.near_depth > ib_back.far_depth) {  // all of A behind all of B here
-            best = ia.near_depth - ib_back.far_depth;
-            decided = true;
-          } else if (ib.near_depth > ia_back.far_depth) {
-            best = ib.near_depth - ia_back.far_depth;
-            decided = true;
-          }
-        }
-        if (decided && options.early_rejection) ++tr.early;
-        if (!decided) {
-          std::size_t ka = 0, kb = 0;
-          merge([&](Peeled_layer& l) { return ka < layers_a.size() ? (l = layers_a[ka++], true) : false; },
-                [&](Peeled_layer& l) { return kb < layers_b.size() ? (l = layers_b[kb++], true) : false; }, hit,
-                hit_labels, best);
-        }
-      } else {
-        // Layers of both clouds on demand, merged in depth order: each layer of B meets only the layers of
-        // A it lies between, and the pixel stops at its first overlap.
-        Layer_peeler pa(ta.begin(i, j), ta.end(i, j)), pb(tb.begin(i, j), tb.end(i, j), labels);
-        merge([&](Peeled_layer& l) { return pa.next(l) ? (++na, true) : false; },
-              [&](Peeled_layer& l) { return pb.next(l) ? (++nb, true) : false; }, hit, hit_labels, best);
-      }
-      na = std::min<std::size_t>(na, UINT16_MAX);
-      nb = std::min<std::size_t>(nb, UINT16_MAX);
-      tr.layers_a = std::max(tr.layers_a, na);
-      tr.layers_b = std::max(tr.layers_b, nb);
-      tr.built_a += na;
-      tr.built_b += nb;
-      tr.labels |= hit_labels;
-      tr.distance = std::min(tr.distance, double(float(best * factor)));
-      if (hit) {
-        tr.colliding.push_back(std::uint32_t(pixel));
-        found.store(true, std::memory_order_relaxed);
-      }
-    };
-    auto query_tiles = [&](std::size_t begin, std::size_t end) {
-      internal::Tile_scratch& scratch = ws.local();
-      for (std::size_t k = begin; k < end; ++k) {
-        Tile_result& tr = tile_results[k];
-        tr = Tile_result();
-        if (!options.all_colliding_pixels && found.load(std::memory_order_relaxed)) continue;
-        fa.fragments(shared_tiles[k], scratch.a);
-        fb.fragments(shared_tiles[k], scratch.b);
-        for (int j = scratch.a.y0; j < scratch.a.y1; ++j)
-          for (int i = scratch.a.x0; i < scratch.a.x1; ++i) {
-            if (!options.all_colliding_pixels && found.load(std::memory_order_relaxed)) break;
-            query_pixel(scratch, i, j, tr);
-          }
-      }
-    };
-    if (options.parallel)
-      internal::chunked_for<CGAL::Parallel_if_available_tag>(shared_tiles.size(), query_tiles, {}, 1);
-    else
-      internal::chunked_for<CGAL::Sequential_tag>(shared_tiles.size(), query_tiles, {}, 1);
-
     double distance = std::numeric_limits<double>::infinity();
     std::uint64_t colliding_labels = 0;
-    for (const Tile_result& tr : tile_results) {
+    for (const Tile_result& tr : tile_results[v]) {
       result.shared_pixels += tr.shared;
       result.early_decided_pixels += tr.early;
       result.colliding_pixels.insert(result.colliding_pixels.end(), tr.colliding.begin(), tr.colliding.end());
@@ -255,9 +278,8 @@ std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vec
       result.distance = distance;
     if (labelled)
       for (std::size_t k = 0; k < parts.size(); ++k) result.colliding_parts.push_back((colliding_labels >> k) & 1);
-    result.query_ms = milliseconds_since(query_start);
     result.peak_bytes = ws.memory_bytes();
-    for (const Tile_result& tr : tile_results) result.peak_bytes += tr.colliding.capacity() * sizeof(std::uint32_t);
+    for (const Tile_result& tr : tile_results[v]) result.peak_bytes += tr.colliding.capacity() * sizeof(std::uint32_t);
     results.push_back(std::move(result));
   }
   return results;
@@ -267,7 +289,7 @@ std::vector<Collision_result> collide_parts(const Splat_cloud& a, const std::vec
 
 Collision_result collide(const Splat_cloud& a, const Splat_cloud& b, const Camera& camera,
                          const Collision_options& options) {
-  return collide_parts(a, {&b}, false, camera, options, {{options.compression_factor, options.solid}}).front();
+  return collide_parts(&a, nullptr, {&b}, false, camera, options, {{options.compression_factor, options.solid}}).front();
 }
 
 std::vector<Collision_result> collide_for_each_compression(const Splat_cloud& a, const Splat_cloud& b,
@@ -275,21 +297,46 @@ std::vector<Collision_result> collide_for_each_compression(const Splat_cloud& a,
                                                            const Collision_options& options) {
   std::vector<Compression_variant> variants;
   for (double rho : factors) variants.push_back({rho, options.solid});
-  return collide_parts(a, {&b}, false, camera, options, variants);
+  return collide_parts(&a, nullptr, {&b}, false, camera, options, variants);
 }
 
 Collision_result collide_many(const Splat_cloud& large, const std::vector<Splat_cloud>& small, const Camera& camera,
                               const Collision_options& options) {
   std::vector<const Splat_cloud*> parts;
   for (const Splat_cloud& cloud : small) parts.push_back(&cloud);
-  return collide_parts(large, parts, true, camera, options, {{options.compression_factor, options.solid}}).front();
+  return collide_parts(&large, nullptr, parts, true, camera, options, {{options.compression_factor, options.solid}})
+      .front();
 }
 
 namespace internal {
 std::vector<Collision_result> collide_for_each_variant(const Splat_cloud& a, const Splat_cloud& b, const Camera& camera,
                                                        const std::vector<Compression_variant>& variants,
                                                        const Collision_options& options) {
-  return collide_parts(a, {&b}, false, camera, options, variants);
+  return collide_parts(&a, nullptr, {&b}, false, camera, options, variants);
+}
+
+Fixed_splat_cloud::Fixed_splat_cloud(const Splat_cloud& cloud, const Camera& camera, bool parallel)
+    : width(camera.width), height(camera.height) {
+  const Camera_view view(camera);
+  cloud.validate("cloud A");
+  tiles.project(view, {source_of(cloud)}, parallel);
+  tiles.bin(nullptr, parallel);
+  fragments.resize(tiles.tile_count());
+  auto make = [&](std::size_t b, std::size_t e) {
+    for (std::size_t t = b; t < e; ++t)
+      if (tiles.tile_touches(t)) tiles.fragments(t, fragments[t]);
+  };
+  if (parallel)
+    chunked_for<CGAL::Parallel_if_available_tag>(fragments.size(), make, {}, 1);
+  else
+    chunked_for<CGAL::Sequential_tag>(fragments.size(), make, {}, 1);
+}
+
+std::vector<Collision_result> collide_for_each_variant(const Fixed_splat_cloud& a, const Splat_cloud& b,
+                                                       const Camera& camera,
+                                                       const std::vector<Compression_variant>& variants,
+                                                       const Collision_options& options) {
+  return collide_parts(nullptr, &a, {&b}, false, camera, options, variants);
 }
 }  // namespace internal
 

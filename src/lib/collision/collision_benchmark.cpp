@@ -11,13 +11,16 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Fuzzy_sphere.h>
+#include <CGAL/intersections.h>
 #include <CGAL/Kd_tree.h>
 #include <CGAL/Search_traits_3.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 
 #include <Eigen/Geometry>
+#include <boost/variant/get.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -28,6 +31,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <utility>
 
 namespace pmorph {
 
@@ -44,15 +48,78 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+/// A bounding-box hierarchy over a mesh's triangles in the model's frame, built once per model: the exact
+/// ground truth walks the model's hierarchy against its posed copy's (the copy's boxes rotated into
+/// enclosing world boxes), so a pose costs about the triangle pairs near the contact instead of one AABB
+/// tree query per triangle of the copy (what made the full 27 900-case grid take hours).
+struct Triangle_hierarchy {
+  struct Node {
+    Eigen::AlignedBox3d box;
+    std::uint32_t first = 0, count = 0;  // leaf: triangles order[first, first + count)
+    std::uint32_t left = 0;              // inner node: children left and left + 1
+  };
+  std::vector<Node> nodes;
+  std::vector<std::uint32_t> order;
+};
+
+Triangle_hierarchy build_hierarchy(const Triangles& triangles) {
+  constexpr std::uint32_t leaf_size = 4;
+  Triangle_hierarchy h;
+  std::vector<Eigen::AlignedBox3d> boxes(triangles.size());
+  std::vector<Vector3> centres(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) boxes[t].extend(Vector3(triangles[t][k].x(), triangles[t][k].y(), triangles[t][k].z()));
+    centres[t] = boxes[t].center();
+  }
+  h.order.resize(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) h.order[t] = std::uint32_t(t);
+  h.nodes.emplace_back();
+  h.nodes[0].count = std::uint32_t(triangles.size());
+  std::vector<std::uint32_t> stack{0};
+  while (!stack.empty()) {
+    const std::uint32_t n = stack.back();
+    stack.pop_back();
+    Triangle_hierarchy::Node node = h.nodes[n];
+    Eigen::AlignedBox3d spread;
+    for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+      node.box.extend(boxes[h.order[k]]);
+      spread.extend(centres[h.order[k]]);
+    }
+    if (node.count > leaf_size) {  // median split along the widest spread of the triangle centres
+      int axis = 0;
+      spread.sizes().maxCoeff(&axis);
+      auto* first = h.order.data() + node.first;
+      std::nth_element(first, first + node.count / 2, first + node.count, [&](std::uint32_t a, std::uint32_t b) {
+        return centres[a][axis] < centres[b][axis] || (centres[a][axis] == centres[b][axis] && a < b);
+      });
+      Triangle_hierarchy::Node left, right;
+      left.first = node.first;
+      left.count = node.count / 2;
+      right.first = node.first + left.count;
+      right.count = node.count - left.count;
+      node.left = std::uint32_t(h.nodes.size());
+      node.count = 0;
+      h.nodes.push_back(left);
+      h.nodes.push_back(right);
+      stack.push_back(node.left);
+      stack.push_back(node.left + 1);
+    }
+    h.nodes[n] = node;
+  }
+  return h;
+}
+
 /// A model scaled into [-1, 1]^3 (largest extent 2, centred), its exact-geometry references and its points.
 struct Model {
   std::string name;
   Triangle_mesh mesh;
   Triangles triangles;
-  std::unique_ptr<Aabb_tree> tree;
+  std::unique_ptr<Aabb_tree> tree;  // ray casts and distances of the diagnostics
   std::unique_ptr<Side> side;
+  Triangle_hierarchy hierarchy;     // the exact ground truth's pruning
   double bounding_radius = 0;
   Splat_cloud cloud;
+  double mean_radius = 0;
 };
 
 /// Uniform samples by area (deterministic for a seed): the dense point sets of the scaling study. They are
@@ -106,6 +173,7 @@ std::unique_ptr<Model> load_model(const std::string& path, std::size_t points, s
   model->tree = std::make_unique<Aabb_tree>(model->triangles.begin(), model->triangles.end());
   model->tree->accelerate_distance_queries();
   model->side = std::make_unique<Side>(model->mesh);
+  model->hierarchy = build_hierarchy(model->triangles);
   if (points > 0) {
     model->cloud.points = sample_uniform(model->triangles, points, seed);
   } else {
@@ -115,6 +183,7 @@ std::unique_ptr<Model> load_model(const std::string& path, std::size_t points, s
     }
   }
   estimate_radii(model->cloud);
+  for (double r : model->cloud.radii) model->mean_radius += r / double(model->cloud.radii.size());
   return model;
 }
 
@@ -149,27 +218,63 @@ std::vector<Pose> poses(int distances, int steps) {
   return out;
 }
 
-/// Exact collision of the model with its posed copy: a triangle of the copy meets a triangle of the model,
-/// or one contains the other (a vertex on the bounded side).
+/// B's vertex as every exact test sees it: the rotation applied, then the translation (one rounding
+/// sequence for the hierarchy walk, the containment test and the diagnostics).
+K::Point_3 posed_point(const Pose& pose, const K::Point_3& p) {
+  const Vector3 q = pose.rotation * Vector3(p.x(), p.y(), p.z()) + pose.translation;
+  return K::Point_3(q.x(), q.y(), q.z());
+}
+
+/// Exact triangle-triangle intersection of the model with its posed copy (CGAL's filtered exact
+/// predicates on the posed coordinates), pruned by the two hierarchies: the copy's node boxes are rotated
+/// into enclosing world boxes (|R| times the half sizes), widened by 1e-9 against rounding, so the pruning
+/// never drops an intersecting pair. Stops at the first intersecting pair.
+bool meshes_intersect(const Model& m, const Pose& pose) {
+  const Triangle_hierarchy& h = m.hierarchy;
+  if (h.order.empty()) return false;
+  const Eigen::Matrix3d abs_rotation = pose.rotation.cwiseAbs();
+  auto posed_box = [&](const Eigen::AlignedBox3d& box) {
+    const Vector3 c = pose.rotation * box.center() + pose.translation;
+    const Vector3 e = abs_rotation * (0.5 * box.sizes()) + Vector3::Constant(1e-9);
+    return Eigen::AlignedBox3d(c - e, c + e);
+  };
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{{0, 0}};
+  while (!stack.empty()) {
+    const auto [na, nb] = stack.back();
+    stack.pop_back();
+    const Triangle_hierarchy::Node& a = h.nodes[na];
+    const Triangle_hierarchy::Node& b = h.nodes[nb];
+    const Eigen::AlignedBox3d b_box = posed_box(b.box);
+    if (!a.box.intersects(b_box)) continue;
+    const bool leaf_a = a.count > 0, leaf_b = b.count > 0;
+    if (leaf_a && leaf_b) {
+      for (std::uint32_t kb = b.first; kb < b.first + b.count; ++kb) {
+        const K::Triangle_3& t = m.triangles[h.order[kb]];
+        const K::Triangle_3 posed(posed_point(pose, t[0]), posed_point(pose, t[1]), posed_point(pose, t[2]));
+        for (std::uint32_t ka = a.first; ka < a.first + a.count; ++ka)
+          if (CGAL::do_intersect(m.triangles[h.order[ka]], posed)) return true;
+      }
+      continue;
+    }
+    // Descend into the larger of the two boxes (the inner one when the other is a leaf).
+    if (leaf_b || (!leaf_a && a.box.sizes().squaredNorm() >= b.box.sizes().squaredNorm())) {
+      stack.emplace_back(a.left, nb);
+      stack.emplace_back(a.left + 1, nb);
+    } else {
+      stack.emplace_back(na, b.left);
+      stack.emplace_back(na, b.left + 1);
+    }
+  }
+  return false;
+}
+
+/// Exact collision of the model with its posed copy: a triangle of the copy meets a triangle of the model
+/// (PMP::do_intersect's surface test), or one contains the other (a vertex on the bounded side).
 bool ground_truth(const Model& m, const Pose& pose) {
   if (pose.distance > 2 * m.bounding_radius) return false;
-  std::atomic<bool> hit{false};
-  auto map = [&](const K::Point_3& p) {
-    const Vector3 q = pose.rotation * Vector3(p.x(), p.y(), p.z()) + pose.translation;
-    return K::Point_3(q.x(), q.y(), q.z());
-  };
-  internal::chunked_for<CGAL::Parallel_if_available_tag>(
-      m.triangles.size(),
-      [&](std::size_t b, std::size_t e) {
-        for (std::size_t t = b; t < e && !hit.load(std::memory_order_relaxed); ++t) {
-          const K::Triangle_3 tri(map(m.triangles[t][0]), map(m.triangles[t][1]), map(m.triangles[t][2]));
-          if (m.tree->do_intersect(tri)) hit = true;
-        }
-      },
-      {}, 2048);
-  if (hit) return true;
+  if (meshes_intersect(m, pose)) return true;
   const K::Point_3 v = m.mesh.point(*m.mesh.vertices().begin());
-  if ((*m.side)(map(v)) == CGAL::ON_BOUNDED_SIDE) return true;  // the copy inside the model
+  if ((*m.side)(posed_point(pose, v)) == CGAL::ON_BOUNDED_SIDE) return true;  // the copy inside the model
   const Vector3 back = pose.rotation.transpose() * (Vector3(v.x(), v.y(), v.z()) - pose.translation);
   return (*m.side)(K::Point_3(back.x(), back.y(), back.z())) == CGAL::ON_BOUNDED_SIDE;  // the model inside the copy
 }
@@ -251,9 +356,10 @@ double median_build_ms(const Splat_cloud& cloud, const Camera& camera, Tldi* kee
 }
 
 /// The exact answers for a pose grid, read from the cache file when a previous run left it there
-/// (same model, points and grid), computed (and cached) otherwise.
+/// (same model, points and grid), computed (poses in parallel, each writing its own slot) and cached
+/// otherwise.
 std::vector<char> cached_ground_truth(const Model& m, const std::vector<Pose>& grid, const std::string& path,
-                                      const std::function<void()>& progress) {
+                                      const Progress_callback& callback) {
   std::vector<char> truth;
   std::ifstream in(path);
   std::string line;
@@ -262,14 +368,200 @@ std::vector<char> cached_ground_truth(const Model& m, const std::vector<Pose>& g
     for (char c : line) truth.push_back(c == '1');
     return truth;
   }
-  for (const Pose& pose : grid) {
-    truth.push_back(ground_truth(m, pose));
-    if (progress) progress();
-  }
+  truth.assign(grid.size(), 0);
+  if (!internal::chunked_for<CGAL::Parallel_if_available_tag>(
+          grid.size(),
+          [&](std::size_t begin, std::size_t end) {
+            for (std::size_t c = begin; c < end; ++c) truth[c] = ground_truth(m, grid[c]);
+          },
+          callback, 4))
+    throw Input_error("bench-collision: interrupted");
   std::ofstream out(path);
   for (char c : truth) out << (c ? '1' : '0');
   out << '\n';
   return truth;
+}
+
+/// The TLDI's answers (collides) for every pose and variant, at [pose * variants + variant]: A against B
+/// posed, one rasterization of B and one sweep per pose (Collision_options::all_colliding_pixels off: each
+/// variant stops at its first colliding pixel); A never moves, so its tiles and fragment lists are made
+/// once (the same lists every query would make: same answers). Poses run in parallel, each on one thread
+/// with its own buffers, each writing its own slots: deterministic.
+std::vector<char> tldi_answers(const Splat_cloud& a, const Splat_cloud& b0, const Camera& camera,
+                               const std::vector<Pose>& grid, const std::vector<internal::Compression_variant>& variants,
+                               const Progress_callback& callback) {
+  std::vector<char> answers(grid.size() * variants.size(), 0);
+  const internal::Fixed_splat_cloud fixed_a(a, camera);
+  if (!internal::chunked_for<CGAL::Parallel_if_available_tag>(
+          grid.size(),
+          [&](std::size_t begin, std::size_t end) {
+            Tldi_workspace workspace;
+            Collision_options options;
+            options.all_colliding_pixels = false;
+            options.parallel = false;
+            options.workspace = &workspace;
+            Splat_cloud b = b0;
+            for (std::size_t c = begin; c < end; ++c) {
+              b.transform = grid[c].transform();
+              const std::vector<Collision_result> results =
+                  internal::collide_for_each_variant(fixed_a, b, camera, variants, options);
+              for (std::size_t v = 0; v < variants.size(); ++v) answers[c * variants.size() + v] = results[v].collides;
+            }
+          },
+          callback, 8))
+    throw Input_error("bench-collision: interrupted");
+  return answers;
+}
+
+/// The pixel rays of the benchmark camera (perspective), for the exact diagnostics of wrong cases.
+struct Pixel_rays {
+  Vector3 eye, forward, right, up;
+  double half_width = 1, half_height = 1;
+  int width = 1, height = 1;
+  explicit Pixel_rays(const Camera& camera) : eye(camera.eye), width(camera.width), height(camera.height) {
+    const Camera_view view(camera);
+    forward = view.forward();
+    right = view.right();
+    up = view.up();
+    half_height = std::tan(camera.fov_y_degrees * pi / 360.0);
+    half_width = half_height * double(width) / double(height);
+  }
+  Vector3 direction(int i, int j) const {
+    const double x = ((i + 0.5) / width * 2.0 - 1.0) * half_width;
+    const double y = (1.0 - (j + 0.5) / height * 2.0) * half_height;
+    return forward + x * right + y * up;
+  }
+};
+
+/// View depths where the ray through pixel (i, j) crosses the model's mesh placed by `pose` (the ray is
+/// taken into the model's frame, so one AABB tree serves both copies), increasing, duplicates (a ray
+/// through an edge) merged.
+std::vector<double> hit_depths(const Model& m, const Pose& pose, const Pixel_rays& rays, int i, int j) {
+  const Vector3 origin = pose.rotation.transpose() * (rays.eye - pose.translation);
+  const Vector3 direction = pose.rotation.transpose() * rays.direction(i, j);
+  const K::Ray_3 ray(K::Point_3(origin.x(), origin.y(), origin.z()),
+                     K::Vector_3(direction.x(), direction.y(), direction.z()));
+  std::vector<Aabb_tree::Intersection_and_primitive_id<K::Ray_3>::Type> hits;
+  m.tree->all_intersections(ray, std::back_inserter(hits));
+  std::vector<double> depths;
+  auto add = [&](const K::Point_3& p) {
+    const Vector3 world = pose.rotation * Vector3(p.x(), p.y(), p.z()) + pose.translation;
+    depths.push_back(rays.forward.dot(world - rays.eye));
+  };
+  for (const auto& hit : hits) {
+    if (const K::Point_3* p = boost::get<K::Point_3>(&hit.first)) add(*p);
+    if (const K::Segment_3* s = boost::get<K::Segment_3>(&hit.first)) add(s->source()), add(s->target());
+  }
+  std::sort(depths.begin(), depths.end());
+  depths.erase(std::unique(depths.begin(), depths.end(), [](double a, double b) { return b - a < 1e-12; }),
+               depths.end());
+  return depths;
+}
+
+/// What the exact meshes show along the pixel rays of a case the TLDI surface test gets wrong.
+struct Miss_diagnosis {
+  std::size_t shared_pixels = 0;     ///< pixels where both TLDIs hold a layer
+  std::size_t colliding_pixels = 0;  ///< pixels the surface test flags (main rho)
+  /// FN: shared pixels whose ray is inside both meshes somewhere (hits paired entry/exit in depth order).
+  std::size_t inside_both_pixels = 0;
+  /// FN: shared pixels where a hit on A and a hit on B are closer in depth than the compressed tolerance
+  /// rho (h_a + h_b) of the layers holding them: what layers centred exactly on the mesh would flag.
+  std::size_t within_tolerance_pixels = 0;
+  /// Smallest depth gap between a hit on A and a hit on B (FN: over the shared pixels; FP: over the
+  /// colliding pixels, between the hits inside the overlapping layers), and rho (h_a + h_b) there.
+  double exact_gap = std::numeric_limits<double>::infinity();
+  double tolerance = std::numeric_limits<double>::quiet_NaN();
+  /// FP: colliding pixels where A's or B's mesh has no hit inside the overlapping layer's depth range
+  /// (the thickened boundary reaches past the silhouette, or the layer's surface is off the ray).
+  std::size_t no_surface_pixels = 0;
+  /// Smallest vertex-to-mesh distance, both ways: an upper bound of the meshes' separation (FP).
+  double separation = std::numeric_limits<double>::quiet_NaN();
+};
+
+bool inside_both(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() % 2 || b.size() % 2) return false;
+  for (std::size_t p = 0; p + 1 < a.size(); p += 2)
+    for (std::size_t q = 0; q + 1 < b.size(); q += 2)
+      if (a[p] < b[q + 1] && b[q] < a[p + 1]) return true;
+  return false;
+}
+
+/// The layer whose depth range holds z (else the one with the nearest centre), or null.
+const Tldi_layer* layer_at(const Tldi& tldi, int i, int j, double z) {
+  const Tldi_layer* best = nullptr;
+  for (std::size_t k = 0; k < tldi.number_of_layers(i, j); ++k) {
+    const Tldi_layer& l = tldi.layer(i, j, k);
+    if (z >= l.near_depth() && z <= l.far_depth()) return &l;
+    if (!best || std::abs(l.centre - z) < std::abs(best->centre - z)) best = &l;
+  }
+  return best;
+}
+
+Miss_diagnosis diagnose(const Model& m, const Tldi& tldi_a, const Pose& pose, const Camera& camera, double rho,
+                        bool exact) {
+  Miss_diagnosis d;
+  Splat_cloud b = m.cloud;
+  b.transform = pose.transform();
+  const Tldi tldi_b = build_tldi(b, camera, std::numeric_limits<std::size_t>::max(), false);
+  const Pixel_rays rays(camera);
+  Pose identity;
+  identity.rotation.setIdentity();
+  identity.translation.setZero();
+  identity.distance = 0;
+  for (int j = 0; j < camera.height; ++j)
+    for (int i = 0; i < camera.width; ++i) {
+      const std::size_t na = tldi_a.number_of_layers(i, j), nb = tldi_b.number_of_layers(i, j);
+      if (na == 0 || nb == 0) continue;
+      ++d.shared_pixels;
+      // The surface test at this pixel: the overlapping compressed layer pairs.
+      std::vector<std::pair<const Tldi_layer*, const Tldi_layer*>> overlapping;
+      for (std::size_t p = 0; p < na; ++p)
+        for (std::size_t q = 0; q < nb; ++q) {
+          const Tldi_layer &la = tldi_a.layer(i, j, p), &lb = tldi_b.layer(i, j, q);
+          if (std::abs(double(la.centre) - double(lb.centre)) <= rho * (double(la.half_thickness) + lb.half_thickness))
+            overlapping.emplace_back(&la, &lb);
+        }
+      d.colliding_pixels += !overlapping.empty();
+      if (exact) {  // FN: does any ray see the interpenetration, and how close are the exact surfaces?
+        const std::vector<double> za = hit_depths(m, identity, rays, i, j), zb = hit_depths(m, pose, rays, i, j);
+        d.inside_both_pixels += inside_both(za, zb);
+        bool within = false;
+        for (double x : za)
+          for (double y : zb) {
+            const Tldi_layer *la = layer_at(tldi_a, i, j, x), *lb = layer_at(tldi_b, i, j, y);
+            const double tolerance = rho * (double(la->half_thickness) + lb->half_thickness);
+            within = within || std::abs(x - y) <= tolerance;
+            if (std::abs(x - y) < d.exact_gap) d.exact_gap = std::abs(x - y), d.tolerance = tolerance;
+          }
+        d.within_tolerance_pixels += within;
+      } else if (!overlapping.empty()) {  // FP: what lies inside the overlapping layers
+        const std::vector<double> za = hit_depths(m, identity, rays, i, j), zb = hit_depths(m, pose, rays, i, j);
+        bool no_surface = false;
+        for (const auto& [la, lb] : overlapping) {
+          bool has_a = false, has_b = false;
+          for (double x : za) has_a = has_a || (x >= la->near_depth() && x <= la->far_depth());
+          for (double y : zb) has_b = has_b || (y >= lb->near_depth() && y <= lb->far_depth());
+          no_surface = no_surface || !has_a || !has_b;
+          for (double x : za)
+            for (double y : zb)
+              if (x >= la->near_depth() && x <= la->far_depth() && y >= lb->near_depth() && y <= lb->far_depth() &&
+                  std::abs(x - y) < d.exact_gap)
+                d.exact_gap = std::abs(x - y), d.tolerance = rho * (double(la->half_thickness) + lb->half_thickness);
+        }
+        d.no_surface_pixels += no_surface;
+      }
+    }
+  if (!exact) {
+    double best = std::numeric_limits<double>::infinity();
+    for (auto v : m.mesh.vertices()) {
+      best = std::min(best, m.tree->squared_distance(posed_point(pose, m.mesh.point(v))));
+      const K::Point_3& p = m.mesh.point(v);
+      const Vector3 back = pose.rotation.transpose() * (Vector3(p.x(), p.y(), p.z()) - pose.translation);
+      best = std::min(best, m.tree->squared_distance(K::Point_3(back.x(), back.y(), back.z())));
+    }
+    d.separation = std::sqrt(best);
+  }
+  return d;
 }
 
 bool wants(const Collision_benchmark_options& options, const std::string& part) {
@@ -296,11 +588,23 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
 
   std::vector<std::unique_ptr<Model>> models;
   for (const std::string& path : options.models) models.push_back(load_model(path, options.points, options.seed));
-  const double total_work = double(models.size() * all_poses.size()) + 1;
+  // Progress in units of one model's accuracy part (truth 0.2, TLDI answers 0.6, timed frames 0.1,
+  // diagnostics 0.1), plus one for the other parts.
+  const double total_work = double(models.size()) + 1;
   double done = 0;
-  auto progress = [&] {
-    if (options.callback && !options.callback(std::min(1.0, ++done / total_work)))
+  auto progress = [&](double work) {
+    done += work;
+    if (options.callback && !options.callback(std::min(1.0, done / total_work)))
       throw Input_error("bench-collision: interrupted");
+  };
+  // The callback of a parallel stage worth `work` units (called from one worker at a time).
+  auto stage = [&](double work) -> Progress_callback {
+    const double start = done;
+    done += work;
+    if (!options.callback) return {};
+    return [&options, start, work, total_work](double f) {
+      return options.callback(std::min(1.0, (start + f * work) / total_work));
+    };
   };
 
   out << "## Collision benchmark (Radwan et al. 2014, Sec. 7)\n\n"
@@ -309,8 +613,14 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       << " cases per model. Points: " << (options.points ? std::to_string(options.points) + " sampled" : "mesh vertices")
       << ", radii 0.65 x distance to the 7th neighbour.\n\n";
 
+  // The surface test's wrong cases at the main rho, classified by what the exact meshes show.
+  struct Miss_summary {
+    std::size_t fn = 0, fn_no_ray_inside = 0, fn_not_within_tolerance = 0, fp = 0, fp_no_surface = 0;
+    std::vector<double> fn_gaps, fp_separations;
+  };
   struct Model_summary {
-    std::size_t cases = 0, collisions = 0;
+    std::size_t cases = 0, timed = 0, collisions = 0;
+    Miss_summary misses;
     std::vector<std::size_t> fn, fp, solid_fn, solid_fp;
     std::size_t kd_fn = 0, kd_fp = 0;
     double tldi_ms = 0, kd_ms = 0, build_ms = 0, max_error = 0, max_solid_error = 0;
@@ -341,54 +651,54 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
         *model, all_poses,
         options.output_directory + "/collision_truth_" + model->name + "_" + std::to_string(model->cloud.points.size()) +
             "_" + std::to_string(options.distances) + "x" + std::to_string(options.steps) + ".txt",
-        {});
+        stage(0.2));
+    // Both tests at every rho for every case (the accuracy), then the timed frames (the runtime).
+    const std::vector<char> answers = tldi_answers(model->cloud, model->cloud, camera, all_poses, variants, stage(0.6));
+    const std::size_t variant_count = variants.size();
+    const std::size_t per_distance = std::size_t(options.steps) * options.steps;
+    const std::size_t timed = std::min<std::size_t>(per_distance, std::size_t(std::max(1, options.timed_frames)));
     std::ofstream csv(options.output_directory + "/collision_accuracy_" + model->name + ".csv");
     csv << "distance,cases,collisions";
     for (double rho : rhos) csv << ",fn_rho" << rho << ",fp_rho" << rho;
     for (double rho : rhos) csv << ",solid_fn_rho" << rho << ",solid_fp_rho" << rho;
     csv << ",error_percent_rho" << rhos[main_rho] << ",solid_error_percent_rho" << rhos[main_rho]
-        << ",tldi_ms,kd_tree_ms,kd_fn,kd_fp\n";
-    // Every case either test gets wrong at the main rho, to look at (pmorph collide --transform-b).
-    std::ofstream misses(options.output_directory + "/collision_misses_" + model->name + ".csv");
-    misses << "distance,step_y,step_z,exact,surfaces,solid,transform_b_row_major_3x4\n";
-    const std::size_t per_distance = std::size_t(options.steps) * options.steps;
+        << ",timed_frames,tldi_ms,kd_tree_ms,kd_fn,kd_fp\n";
+    std::vector<std::size_t> wrong;  // cases either test gets wrong at the main rho
     for (int i = 0; i < options.distances; ++i) {
       std::size_t collisions = 0, kd_fn = 0, kd_fp = 0;
       std::vector<std::size_t> fn(rhos.size(), 0), fp(rhos.size(), 0), sfn(rhos.size(), 0), sfp(rhos.size(), 0);
-      double tldi_ms = 0, kd_ms = 0;
       for (std::size_t c = 0; c < per_distance; ++c) {
-        const Pose& pose = all_poses[i * per_distance + c];
-        const bool exact = truth[i * per_distance + c];
-        Splat_cloud b = model->cloud;
-        b.transform = pose.transform();
-        // Both tests from one rasterization: results[r] the paper's, results[rhos.size() + r] solid.
-        const std::vector<Collision_result> results =
-            internal::collide_for_each_variant(model->cloud, b, camera, variants, collision);
+        const std::size_t index = i * per_distance + c;
+        const bool exact = truth[index];
+        const char* answer = answers.data() + index * variant_count;
         for (std::size_t r = 0; r < rhos.size(); ++r) {
-          fn[r] += exact && !results[r].collides;
-          fp[r] += !exact && results[r].collides;
-          sfn[r] += exact && !results[rhos.size() + r].collides;
-          sfp[r] += !exact && results[rhos.size() + r].collides;
+          fn[r] += exact && !answer[r];
+          fp[r] += !exact && answer[r];
+          sfn[r] += exact && !answer[rhos.size() + r];
+          sfp[r] += !exact && answer[rhos.size() + r];
         }
-        const bool surfaces = results[main_rho].collides, solid = results[rhos.size() + main_rho].collides;
-        if (surfaces != exact || solid != exact) {
-          misses << fixed(pose.distance, 2) << ',' << c / options.steps << ',' << c % options.steps << ',' << exact
-                 << ',' << surfaces << ',' << solid << ',';
-          const std::array<double, 12> m = pose.transform();
-          for (int k = 0; k < 12; ++k) misses << (k ? " " : "") << std::setprecision(17) << m[k];
-          misses << std::setprecision(6) << '\n';
-          misses.flush();
-        }
-        tldi_ms += results[main_rho].build_ms + results[main_rho].query_ms;
+        if (bool(answer[main_rho]) != exact || bool(answer[rhos.size() + main_rho]) != exact) wrong.push_back(index);
+        collisions += exact;
+      }
+      // The runtime: `timed` frames spread over the distance's rotations, each the user's frame (both clouds
+      // rasterized + the query at the main rho, all cores, reused buffers), one after the other.
+      double tldi_ms = 0, kd_ms = 0;
+      for (std::size_t k = 0; k < timed; ++k) {
+        const std::size_t index = i * per_distance + k * per_distance / timed;
+        Splat_cloud b = model->cloud;
+        b.transform = all_poses[index].transform();
+        Collision_options frame = collision;
+        frame.compression_factor = rhos[main_rho];
+        const Collision_result result = collide(model->cloud, b, camera, frame);
+        tldi_ms += result.build_ms + result.query_ms;
         if (options.baseline) {
           const Kd_result kd = kd_tree_collide(model->cloud, b);
           kd_ms += kd.ms;
-          kd_fn += exact && !kd.collides;
-          kd_fp += !exact && kd.collides;
+          kd_fn += truth[index] && !kd.collides;
+          kd_fp += !truth[index] && kd.collides;
         }
-        collisions += exact;
-        progress();
       }
+      progress(0.1 / options.distances);
       const double error = 100.0 * double(fn[main_rho] + fp[main_rho]) / per_distance;
       const double solid_error = 100.0 * double(sfn[main_rho] + sfp[main_rho]) / per_distance;
       s.max_error = std::max(s.max_error, error);
@@ -396,15 +706,16 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       s.distance.push_back(3.0 - 0.1 * i);
       s.error.push_back(error);
       s.solid_error.push_back(solid_error);
-      s.frame_ms.push_back(tldi_ms / per_distance);
-      s.kd_frame_ms.push_back(options.baseline ? kd_ms / per_distance : std::nan(""));
+      s.frame_ms.push_back(tldi_ms / timed);
+      s.kd_frame_ms.push_back(options.baseline ? kd_ms / timed : std::nan(""));
       csv << fixed(3.0 - 0.1 * i, 2) << ',' << per_distance << ',' << collisions;
       for (std::size_t r = 0; r < rhos.size(); ++r) csv << ',' << fn[r] << ',' << fp[r];
       for (std::size_t r = 0; r < rhos.size(); ++r) csv << ',' << sfn[r] << ',' << sfp[r];
-      csv << ',' << error << ',' << solid_error << ',' << tldi_ms / per_distance << ',' << kd_ms / per_distance << ','
-          << kd_fn << ',' << kd_fp << '\n';
+      csv << ',' << error << ',' << solid_error << ',' << timed << ',' << tldi_ms / timed << ',' << kd_ms / timed
+          << ',' << kd_fn << ',' << kd_fp << '\n';
       csv.flush();
       s.cases += per_distance;
+      s.timed += timed;
       s.collisions += collisions;
       for (std::size_t r = 0; r < rhos.size(); ++r) {
         s.fn[r] += fn[r], s.fp[r] += fp[r];
@@ -414,6 +725,45 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       s.kd_fp += kd_fp;
       s.tldi_ms += tldi_ms;
       s.kd_ms += kd_ms;
+    }
+    // Every case either test gets wrong at the main rho, with B's transform (pmorph collide --transform-b)
+    // and, for the surface test's errors, what the exact meshes show along the pixel rays.
+    std::vector<Miss_diagnosis> diagnoses(wrong.size());
+    if (options.diagnose_misses)
+      internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(wrong.size(), [&](std::size_t k) {
+        const std::size_t index = wrong[k];
+        if (bool(answers[index * variant_count + main_rho]) != bool(truth[index]))
+          diagnoses[k] = diagnose(*model, full, all_poses[index], camera, rhos[main_rho], truth[index]);
+      });
+    progress(0.1);
+    std::ofstream misses(options.output_directory + "/collision_misses_" + model->name + ".csv");
+    misses << "distance,step_y,step_z,exact,surfaces,solid,shared_pixels,colliding_pixels,inside_both_pixels,"
+              "within_tolerance_pixels,exact_gap,tolerance,no_surface_pixels,separation_upper_bound,"
+              "transform_b_row_major_3x4\n";
+    Miss_summary& ms = s.misses;
+    for (std::size_t k = 0; k < wrong.size(); ++k) {
+      const std::size_t index = wrong[k], c = index % per_distance;
+      const bool exact = truth[index], surfaces = answers[index * variant_count + main_rho],
+                 solid = answers[index * variant_count + rhos.size() + main_rho];
+      const Miss_diagnosis& d = diagnoses[k];
+      misses << fixed(all_poses[index].distance, 2) << ',' << c / options.steps << ',' << c % options.steps << ','
+             << exact << ',' << surfaces << ',' << solid << ',' << d.shared_pixels << ',' << d.colliding_pixels << ','
+             << d.inside_both_pixels << ',' << d.within_tolerance_pixels << ',' << std::setprecision(6) << d.exact_gap
+             << ',' << d.tolerance << ',' << d.no_surface_pixels << ',' << d.separation << ',';
+      const std::array<double, 12> m = all_poses[index].transform();
+      for (int q = 0; q < 12; ++q) misses << (q ? " " : "") << std::setprecision(17) << m[q];
+      misses << std::setprecision(6) << '\n';
+      if (surfaces == exact || !options.diagnose_misses) continue;
+      if (exact) {
+        ++ms.fn;
+        ms.fn_no_ray_inside += d.inside_both_pixels == 0;
+        ms.fn_not_within_tolerance += d.within_tolerance_pixels == 0;
+        ms.fn_gaps.push_back(d.exact_gap);
+      } else {
+        ++ms.fp;
+        ms.fp_no_surface += d.no_surface_pixels == d.colliding_pixels;
+        ms.fp_separations.push_back(d.separation);
+      }
     }
     summaries.push_back(s);
   }
@@ -433,24 +783,47 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       out << '\n';
     }
     if (options.baseline) {
-      out << "| k-d tree (balls r_a + max r_b) |";
-      for (const auto& s : summaries) out << ' ' << percent(s.kd_fn, s.cases) << " | " << percent(s.kd_fp, s.cases) << " |";
+      out << "| k-d tree (balls r_a + max r_b; % of the timed frames) |";
+      for (const auto& s : summaries) out << ' ' << percent(s.kd_fn, s.timed) << " | " << percent(s.kd_fp, s.timed) << " |";
       out << '\n';
     }
-    out << "\n### Table 2: per model (means per case; rho " << rhos[main_rho] << ")\n\n"
+    out << "\n### Table 2: per model (rho " << rhos[main_rho] << "; frame times: means over the "
+        << std::min(options.steps * options.steps, std::max(1, options.timed_frames))
+        << " timed frames per distance, one after the other on all cores; errors over all cases)\n\n"
         << "| model | points | full TLDI build ms | layers mean / max | collision frame ms (both TLDIs + query) "
            "| k-d tree frame ms | k-d / TLDI | error % | max error % over distances | solid error % | solid max error % "
            "| colliding cases |\n"
         << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < summaries.size(); ++k) {
       const auto& s = summaries[k];
-      const double tldi = s.tldi_ms / s.cases, kd = s.kd_ms / s.cases;
+      const double tldi = s.tldi_ms / double(s.timed), kd = s.kd_ms / double(s.timed);
       out << "| " << models[k]->name << " | " << models[k]->cloud.points.size() << " | " << fixed(s.build_ms) << " | "
           << fixed(s.layers_mean, 2) << " / " << s.layers_max << " | " << fixed(tldi, 2) << " | "
           << (options.baseline ? fixed(kd, 2) : "-") << " | " << (options.baseline ? fixed(kd / tldi, 2) : "-") << " | "
           << percent(s.fn[main_rho] + s.fp[main_rho], s.cases) << " | " << fixed(s.max_error, 2) << " | "
           << percent(s.solid_fn[main_rho] + s.solid_fp[main_rho], s.cases) << " | " << fixed(s.max_solid_error, 2)
           << " | " << s.collisions << " / " << s.cases << " |\n";
+    }
+    if (options.diagnose_misses) {
+      // What the exact meshes show along the pixel rays of the surface test's wrong cases.
+      auto median = [](std::vector<double> v) {
+        if (v.empty()) return std::nan("");
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      out << "\n### Wrong cases of the surface test at rho " << rhos[main_rho]
+          << " (collision_misses_<model>.csv; lengths in units of the model's mean splat radius)\n\n"
+          << "| model | mean radius | FN | FN: no pixel ray inside both meshes | FN: no exact gap within rho (h_a + h_b) "
+             "| FN: median smallest exact gap | FP | FP: no mesh hit inside a colliding layer pair at every colliding pixel "
+             "| FP: median separation (upper bound) |\n|---|---|---|---|---|---|---|---|---|\n";
+      for (std::size_t k = 0; k < summaries.size(); ++k) {
+        const Miss_summary& m = summaries[k].misses;
+        const double r = models[k]->mean_radius;
+        out << "| " << models[k]->name << " | " << std::setprecision(4) << r << std::setprecision(6) << " | " << m.fn
+            << " | " << m.fn_no_ray_inside << " | " << m.fn_not_within_tolerance << " | "
+            << fixed(median(m.fn_gaps) / r, 3) << " | " << m.fp << " | " << m.fp_no_surface << " | "
+            << fixed(median(m.fp_separations) / r, 3) << " |\n";
+      }
     }
     // Fig. 8 (error against distance: solid lines the paper's test, dashed the solid mode) and Fig. 10
     // (frame time against distance: solid lines TLDI, dashed the k-d tree); one colour per model.
@@ -533,13 +906,11 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
   // Error % of the paper's surface test and of the solid mode over the reduced grid.
   auto error_rates = [&](const Splat_cloud& a, const Splat_cloud& b0, const Camera& cam) {
     std::size_t wrong = 0, wrong_solid = 0;
+    const std::vector<char> answers =
+        tldi_answers(a, b0, cam, reduced_poses, {{rhos[main_rho], false}, {rhos[main_rho], true}}, {});
     for (std::size_t c = 0; c < reduced_poses.size(); ++c) {
-      Splat_cloud b = b0;
-      b.transform = reduced_poses[c].transform();
-      const std::vector<Collision_result> results =
-          internal::collide_for_each_variant(a, b, cam, {{rhos[main_rho], false}, {rhos[main_rho], true}}, collision);
-      wrong += results[0].collides != bool(truth[c]);
-      wrong_solid += results[1].collides != bool(truth[c]);
+      wrong += bool(answers[2 * c]) != bool(truth[c]);
+      wrong_solid += bool(answers[2 * c + 1]) != bool(truth[c]);
     }
     return std::make_pair(100.0 * double(wrong) / double(reduced_poses.size()),
                           100.0 * double(wrong_solid) / double(reduced_poses.size()));

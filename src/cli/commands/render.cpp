@@ -39,6 +39,7 @@ const bool registered = register_command(
          for (std::size_t k = 0; k < options->inputs.size(); ++k)
            clouds.push_back(load_points(ctx, options->inputs[k], options->in, "input_" + std::to_string(k)));
          std::vector<const Oriented_point_cloud*> pointers;
+         pointers.reserve(clouds.size());
          for (const auto& c : clouds) pointers.push_back(&c);
          Vector3 lo, hi;
          bounding_box(pointers, lo, hi);

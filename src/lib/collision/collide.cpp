@@ -296,6 +296,7 @@ std::vector<Collision_result> collide_for_each_compression(const Splat_cloud& a,
                                                            const Camera& camera, const std::vector<double>& factors,
                                                            const Collision_options& options) {
   std::vector<Compression_variant> variants;
+  variants.reserve(factors.size());
   for (double rho : factors) variants.push_back({rho, options.solid});
   return collide_parts(&a, nullptr, {&b}, false, camera, options, variants);
 }
@@ -303,6 +304,7 @@ std::vector<Collision_result> collide_for_each_compression(const Splat_cloud& a,
 Collision_result collide_many(const Splat_cloud& large, const std::vector<Splat_cloud>& small, const Camera& camera,
                               const Collision_options& options) {
   std::vector<const Splat_cloud*> parts;
+  parts.reserve(small.size());
   for (const Splat_cloud& cloud : small) parts.push_back(&cloud);
   return collide_parts(&large, nullptr, parts, true, camera, options, {{options.compression_factor, options.solid}})
       .front();

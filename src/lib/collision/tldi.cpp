@@ -112,7 +112,7 @@ Tldi build_tldi(const Splat_cloud& cloud, const Camera& camera, std::size_t max_
     const std::vector<std::uint32_t>& counts = ws.tile_counts[t];
     if (counts.empty()) continue;
     tldi.tile_slot_[t] = std::uint32_t(tldi.offsets_.size() / (Tldi::tile_pixels + 1));
-    std::uint32_t offset = std::uint32_t(tldi.layers_.size());
+    auto offset = std::uint32_t(tldi.layers_.size());
     for (std::uint32_t n : counts) {
       tldi.offsets_.push_back(offset);
       offset += n;

@@ -79,7 +79,7 @@ void Neighbor_search::layout(const std::vector<Vector3>& points, double cell_siz
   h_ = h;
   inv_h_ = 1.0 / h;
   for (int a = 0; a < 3; ++a) dims_[a] = std::int64_t(std::floor(extent_[a] / h)) + 1;
-  const std::size_t cells = std::size_t(dims_[0] * dims_[1] * dims_[2]);
+  const auto cells = std::size_t(dims_[0] * dims_[1] * dims_[2]);
 
   // Counting sort by cell, stable in the original order (deterministic slots).
   std::vector<std::uint32_t> cell_of(n);
@@ -123,7 +123,7 @@ void Neighbor_search::k_nearest(const Vector3& q, std::size_t k, std::vector<std
   for (int a = 0; a < 3; ++a) c0[a] = clamped_cell(c[a], a);
 
   auto scan = [&](std::int64_t iz, std::int64_t iy, std::int64_t x0, std::int64_t x1) {
-    const std::size_t row = std::size_t((iz * dims_[1] + iy) * dims_[0]);
+    const auto row = std::size_t((iz * dims_[1] + iy) * dims_[0]);
     const std::uint32_t b = cell_start_[row + std::size_t(x0)], e = cell_start_[row + std::size_t(x1) + 1];
     for (std::uint32_t s = b; s < e; ++s) {
       const Entry entry((points_[s] - q).squaredNorm(), index_[s]);

@@ -28,7 +28,7 @@ std::vector<std::size_t> spatial_order(const std::vector<Vector3>& points, doubl
   for (const Vector3& p : points)
     if (p.allFinite()) lo = lo.cwiseMin(p);
   const double inv = cell > 0 && std::isfinite(cell) ? 1 / cell : 0;
-  const double top = double((1 << 21) - 1);
+  const auto top = double((1 << 21) - 1);
   std::vector<std::pair<std::uint64_t, std::size_t>> keys(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t key = std::numeric_limits<std::uint64_t>::max();

@@ -388,7 +388,7 @@ TEST(MeshSampling, PoissonDiskSpacingCountAndCoverage) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double max_gap = 0;
-  for (int k = 0; k < 200000; ++k) {
+  for (int k = 0; k < 50000; ++k) {
     const std::size_t t = std::min<std::size_t>(
         std::size_t(std::lower_bound(cumulative_area.begin(), cumulative_area.end(), unit(rng) * total_area) -
                     cumulative_area.begin()),

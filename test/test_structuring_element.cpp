@@ -134,6 +134,8 @@ TEST(StructuringElement, RuntimeSelectionByName) {
   EXPECT_EQ(name_of(make_structuring_element("octahedron", 2.0)), "octahedron");
   EXPECT_EQ(name_of(make_structuring_element("lp:inf", 2.0)), "cube");
   EXPECT_TRUE(std::holds_alternative<Lp_ball_element>(make_structuring_element("lp:4", 2.0)));
+  EXPECT_EQ(name_of(make_structuring_element("lp:4", 2.0)), "lp:4");
+  EXPECT_EQ(name_of(make_structuring_element("lp:2.5", 2.0)), "lp:2.5");
   EXPECT_DOUBLE_EQ(scale_of(make_structuring_element("lp:4", 2.0)), 2.0);
   const auto e = make_structuring_element("lp:4", 1.0);
   EXPECT_NEAR(std::get<Lp_ball_element>(e).value(Vector3(1, 1, 0)), std::pow(2.0, 0.25) - 1, 1e-12);

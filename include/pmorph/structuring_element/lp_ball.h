@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 
 namespace pmorph {
@@ -108,7 +109,13 @@ class Lp_norm {
   double min_ratio() const { return p_ >= 2 ? 1.0 : std::pow(3.0, 0.5 - 1 / p_); }
   // |grad|_2 <= max |w|_2 over |w|_q = 1.
   double max_gradient_norm() const { return std::isinf(q_) || q_ >= 2 ? std::pow(3.0, 0.5 - (std::isinf(q_) ? 0 : 1 / q_)) : 1.0; }
-  std::string name() const { return "lp:" + std::to_string(p_); }
+  /// "lp:P" with P as the user would type it ("lp:3", "lp:2.5"; up to 15 significant digits).
+  std::string name() const {
+    std::ostringstream text;
+    text.precision(15);
+    text << p_;
+    return "lp:" + text.str();
+  }
 
  private:
   // Scaled by the largest component so that large p neither overflows nor underflows.

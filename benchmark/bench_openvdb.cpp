@@ -4,6 +4,8 @@
 //                         meshToSignedDistanceField + volumeToMesh at iso = s;
 //   close-open [repeats]  closing and opening at the same s and resolution: pmorph::close / pmorph::open against
 //                         SDF -> levelSetRebuild at iso +-s (the SDF of the dilation / erosion) -> volumeToMesh at -+s;
+//   profile [repeats]     pmorph::dilate of the end-to-end case alone, 1 and 2 threads, with its time breakdown
+//                         (Morphology_report) and a hash of the output (bit-identity across versions and threads);
 //   table2                ball dilation at d-covers 0.002 ... 0.02 (spacing = voxel = d x diagonal) from the paper's
 //                         13k-point input, 2 threads (Table 2, row (c));
 // optional last argument --write DIR: the outputs as PLY (pmorph) and OFF (OpenVDB) for `pmorph render`.
@@ -22,7 +24,9 @@
 #include <tbb/global_control.h>
 
 #include <array>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <memory>
 
@@ -108,12 +112,15 @@ Vdb_mesh openvdb_morphology(const Vdb_mesh& input, Operation op, double s, doubl
   return out;
 }
 
-Oriented_points pmorph_morphology(const Point_set& input, Operation op, double s, double spacing) {
+// `report` receives the dilation's report (its time breakdown); the closing and opening leave it alone.
+Oriented_points pmorph_morphology(const Point_set& input, Operation op, double s, double spacing,
+                                  pmorph::Morphology_report* report = nullptr) {
   Oriented_points out;
   const auto np = pmorph::parameters::spacing(spacing);
   const pmorph::Ball_element ball(s);
   if (op == Operation::dilation) {
-    pmorph::dilate<Tag>(input, ball, std::back_inserter(out), np);
+    const pmorph::Morphology_report r = pmorph::dilate<Tag>(input, ball, std::back_inserter(out), np);
+    if (report) *report = r;
   } else if (op == Operation::closing) {
     pmorph::close<Tag>(input, ball, std::back_inserter(out), np);
   } else {
@@ -151,6 +158,31 @@ std::string all_walls(const Row& r) {
   return s;
 }
 
+// FNV-1a over the bytes of the output (positions, normals): equal hashes = bit-identical outputs.
+std::uint64_t output_hash(const Oriented_points& out) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto& [p, n] : out)
+    for (const double v : {p.x(), p.y(), p.z(), n.x(), n.y(), n.z()}) {
+      unsigned char bytes[sizeof(double)];
+      std::memcpy(bytes, &v, sizeof v);
+      for (const unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+    }
+  return h;
+}
+
+// Where pmorph::dilate's wall time went (Morphology_report), beside the run's wall and CPU time.
+void print_breakdown(const pmorph::Morphology_report& report, const Timing& run, const Oriented_points& out) {
+  const double parts =
+      report.surface_seconds + report.setup_seconds + report.projection_seconds + report.selection_seconds;
+  std::printf("  pmorph wall s: point set surface %.2f, projector set-up %.2f, projections %.2f (%zu P^inf starts, "
+              "%zu P_SE, %d growing rounds), Poisson-disk selection %.2f, rest (input copy, output) %.2f; total "
+              "%.2f wall, %.2f CPU; %zu points, output hash %016llx\n",
+              report.surface_seconds, report.setup_seconds, report.projection_seconds, report.number_of_candidates,
+              report.number_of_projections, report.rounds, report.selection_seconds, run.wall - parts, run.wall,
+              run.cpu, out.size(), static_cast<unsigned long long>(output_hash(out)));
+  std::fflush(stdout);
+}
+
 void print_load() {
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) == 3) std::printf("(load average at this point: %.2f %.2f %.2f)\n", load[0], load[1], load[2]);
@@ -173,8 +205,9 @@ void compare(const Fandisk& fandisk, const Point_set& input, const Vdb_mesh& mes
     Row p{"pmorph", threads, {}, 0, {}, {}}, v{"OpenVDB", threads, {}, 0, {}, {}};
     Oriented_points pout;
     Vdb_mesh vout;
+    pmorph::Morphology_report report;
     for (int r = 0; r < repeats; ++r) {
-      p.runs.push_back(timed([&] { pout = pmorph_morphology(input, op, s, spacing); }));
+      p.runs.push_back(timed([&] { pout = pmorph_morphology(input, op, s, spacing, &report); }));
       v.runs.push_back(timed([&] { vout = openvdb_morphology(mesh, op, s, spacing); }));
     }
     const std::vector<Vector3> ppos = positions(pout), vpos = vertices(vout);
@@ -192,6 +225,7 @@ void compare(const Fandisk& fandisk, const Point_set& input, const Vdb_mesh& mes
       if (exact) std::printf(" %.2f / %.2f |", row->cover.first, row->cover.second);
       std::printf("\n");
     }
+    if (op == Operation::dilation) print_breakdown(report, p.runs.back(), pout);
     std::fflush(stdout);
     rows.push_back(p);
     rows.push_back(v);
@@ -276,8 +310,21 @@ int main(int argc, char** argv) {
             [&](const std::vector<Vector3>& x) { return dilated.error(x, s, diagonal); }, nullptr, write_dir);
     compare(fandisk, input, mesh, Operation::opening, s, h, repeats,
             [&](const std::vector<Vector3>& x) { return eroded.error(x, s, diagonal); }, nullptr, write_dir);
+  } else if (what == "profile") {
+    // pmorph::dilate alone (no OpenVDB, no accuracy measure): its time breakdown, for profilers.
+    for (int threads : {1, 2}) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      for (int r = 0; r < repeats; ++r) {
+        Oriented_points out;
+        pmorph::Morphology_report report;
+        const Timing t = timed([&] { out = pmorph_morphology(input, Operation::dilation, s, h, &report); });
+        std::printf("%d thread%s:", threads, threads > 1 ? "s" : "");
+        print_breakdown(report, t, out);
+      }
+    }
+    print_load();
   } else {
-    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2] [repeats] [--write DIR]\n");
+    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2|profile] [repeats] [--write DIR]\n");
     return 2;
   }
   return 0;

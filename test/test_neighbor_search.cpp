@@ -2,6 +2,7 @@
 #include <pmorph/error.h>
 #include <pmorph/internal/neighbor_search.h>
 #include <pmorph/internal/parallel.h>
+#include <pmorph/morphology/internal/poisson_disk.h>
 
 #include <gtest/gtest.h>
 
@@ -181,4 +182,31 @@ TEST(NeighborSearch, ConcurrentQueriesGiveTheSequentialResults) {
   auto seq = run(CGAL::Sequential_tag{});
   auto par = run(CGAL::Parallel_tag{});
   EXPECT_EQ(seq, par);  // same sets in the same order
+}
+
+// The sampler's Poisson-disk grid (cells of twice the radius, hashed) against a brute-force dart throwing
+// over the same candidates in the same order: a sphere sampling (a surface through many cells), a dense
+// cluster (many points per cell) and large coordinates (hash keys of far cells).
+TEST(NeighborSearch, PoissonDiskGridMatchesBruteForce) {
+  struct Case {
+    std::vector<Vector3> candidates;
+    double radius;
+  };
+  std::vector<Case> cases;
+  cases.push_back({sphere_points(10000, 14), 0.03});
+  cases.push_back({cube_points(5000, 15), 0.2});
+  cases.push_back({sphere_points(5000, 16, Vector3(1e6, -2e6, 3e6)), 0.05});
+  for (const Case& c : cases) {
+    pmorph::internal::Poisson_disk_grid grid(c.radius);
+    std::vector<Vector3> accepted;
+    for (const Vector3& p : c.candidates) {
+      bool covered = false;
+      for (const Vector3& a : accepted) covered = covered || (a - p).squaredNorm() < c.radius * c.radius;
+      ASSERT_EQ(grid.is_covered(p), covered);
+      ASSERT_EQ(grid.try_insert(p), !covered);
+      if (!covered) accepted.push_back(p);
+    }
+    EXPECT_EQ(grid.points(), accepted);
+    EXPECT_GT(accepted.size(), 100u);
+  }
 }

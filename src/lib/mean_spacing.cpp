@@ -16,10 +16,13 @@ double estimate_mean_spacing(const std::vector<Vector3>& points, std::size_t k,
   if (callback && !callback(0.0)) throw Operation_cancelled("estimate_mean_spacing: cancelled");
   const internal::Neighbor_search grid(points);
   std::vector<double> mean(points.size());
-  const bool done = internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(points.size(), [&](std::size_t i) {
+  // Queried in the grid's order (consecutive queries touch the same cells; the input's order may be random),
+  // each mean written to its point's slot.
+  const bool done = internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(points.size(), [&](std::size_t slot) {
     thread_local std::vector<std::size_t> indices;
     thread_local std::vector<double> d2;
-    grid.k_nearest(points[i], k + 1, indices, d2);
+    const std::size_t i = grid.index_of_slot(slot);
+    grid.k_nearest(grid.slot_point(slot), k + 1, indices, d2);
     double sum = 0;
     // The point itself (or a duplicate of it) is the first neighbour.
     for (std::size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(d2[j]);

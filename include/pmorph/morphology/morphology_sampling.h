@@ -41,6 +41,11 @@ struct Morphology_report {
   double spacing = 0;
   std::size_t number_of_projections = 0;  ///< P_SE computed (one fit + projection each)
   double projection_seconds = 0;          ///< wall time of the projection passes
+  /// Where the rest of the wall time went (for profiling an end-to-end run): building the point set
+  /// surface (set by dilate() / erode(); 0 from sample_morphology(), which receives it built), the
+  /// projector's set-up (sample order, search structures), and the sequential Poisson-disk selection
+  /// (thinning the samples, accepting results, proposing the growing rings).
+  double surface_seconds = 0, setup_seconds = 0, selection_seconds = 0;
   double projections_per_second = 0;
   std::size_t number_of_candidates = 0;   ///< starting points projected with P^inf
   std::size_t not_converged = 0, wrong_side = 0, undefined = 0;

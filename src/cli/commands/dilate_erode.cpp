@@ -64,6 +64,8 @@ Command make_command(Morphology_side side) {
                                           {"projections", report.number_of_projections},
                                           {"projections_per_second", report.projections_per_second},
                                           {"projection_seconds", report.projection_seconds},
+                                          {"setup_seconds", report.setup_seconds},
+                                          {"selection_seconds", report.selection_seconds},
                                           {"starting_points", report.number_of_candidates},
                                           {"not_converged", report.not_converged},
                                           {"wrong_side", report.wrong_side},

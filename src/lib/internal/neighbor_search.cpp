@@ -114,8 +114,35 @@ void Neighbor_search::k_nearest(const Vector3& q, std::size_t k, std::vector<std
   squared_distances.clear();
   k = std::min(k, size());
   if (k == 0) return;
-  // Max-heap on (distance, index): ties are broken by index, so the result does not depend on the scan order.
+  // Entries compare by (distance, index): ties are broken by index, so the result does not depend on the
+  // scan order.
   using Entry = std::pair<double, std::uint32_t>;
+  // Most queries (k up to the ~12 points of a cell, at a sample) have their k nearest within one cell size:
+  // a ball query over the rows of cells it crosses and a partial sort give the same k entries as the ring
+  // search below, about ten times faster than its heap over the 27 cells of the first ring.
+  {
+    thread_local std::vector<Entry> found;
+    found.clear();
+    const double r2 = h_ * h_;
+    for_each_run_in_ball(q, h_, [&](std::size_t b, std::size_t e) {
+      for (std::size_t s = b; s < e; ++s) {
+        const double d2 = (points_[s] - q).squaredNorm();
+        if (d2 <= r2) found.emplace_back(d2, index_[s]);
+      }
+    });
+    if (found.size() >= k) {
+      const auto end = found.begin() + std::ptrdiff_t(k);
+      std::partial_sort(found.begin(), end, found.end());
+      indices.reserve(k);
+      squared_distances.reserve(k);
+      for (auto it = found.begin(); it != end; ++it) {
+        indices.push_back(it->second);
+        squared_distances.push_back(it->first);
+      }
+      return;
+    }
+  }
+  // Max-heap: the k best entries so far.
   thread_local std::vector<Entry> heap;
   heap.clear();
   const Vector3 c = q - origin_;

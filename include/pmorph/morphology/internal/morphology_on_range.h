@@ -11,6 +11,7 @@
 #include <CGAL/boost/graph/named_params_helper.h>
 #include <CGAL/tags.h>
 
+#include <chrono>
 #include <memory>
 #include <type_traits>
 #include <utility>
@@ -53,6 +54,7 @@ Morphology_report morphology_on_range(Morphology_side side, const PointRange& po
                                            Morphological_projection_parameters());
   pss.callback = parameters.callback;
   std::unique_ptr<Point_set_surface> surface;
+  const auto t0 = std::chrono::steady_clock::now();
   try {
     surface = make_point_set_surface(kind, oriented_cloud_from_range(points, np), pss);
   } catch (const Operation_cancelled&) {
@@ -61,8 +63,10 @@ Morphology_report morphology_on_range(Morphology_side side, const PointRange& po
     cancelled.message = "cancelled by the callback (point set surface)";
     return cancelled;
   }
+  const double surface_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Oriented_point_cloud result;
-  const Morphology_report report = sample_morphology(*surface, element, side, parameters, result);
+  Morphology_report report = sample_morphology(*surface, element, side, parameters, result);
+  report.surface_seconds = surface_seconds;
   for (std::size_t i = 0; i < result.size(); ++i) {
     const Vector3& p = result.points[i];
     const Vector3& n = result.normals[i];

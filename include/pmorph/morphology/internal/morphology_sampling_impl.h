@@ -4,6 +4,7 @@
 
 #include <pmorph/error.h>
 #include <pmorph/internal/parallel.h>
+#include <pmorph/internal/spatial_order.h>
 #include <pmorph/morphology/internal/poisson_disk.h>
 
 #include <CGAL/tags.h>
@@ -39,7 +40,10 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   if (!(parameters.spacing >= 0) || !std::isfinite(parameters.spacing))
     throw Parameter_error("spacing: must be positive and finite, or 0 for automatic (got " +
                           std::to_string(parameters.spacing) + ")");
+  const auto setup_start = Clock::now();
   const Morphological_projector<Element> projector(surface, element, side, parameters.projection);
+  report.setup_seconds = std::chrono::duration<double>(Clock::now() - setup_start).count();
+  auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   const double h = parameters.spacing > 0
                        ? parameters.spacing
                        : std::min(projector.mean_sample_spacing() / 2, element.scale() / 2);
@@ -58,13 +62,18 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     Progress_callback callback;
     if (parameters.callback)
       callback = [&](double f) { return parameters.callback(p0 + (p1 - p0) * f); };
-    auto body = [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) results[i] = projector.project_converged(starts[i]);
-    };
     const auto t0 = Clock::now();
+    // Processed along a space-filling curve, each result written to its start's slot (the output does not
+    // depend on the order): the starts come in the input's order, random for a Poisson-disk sampling of a
+    // mesh, and the projection's nearest-sample and surface queries run several times faster on a coherent
+    // batch (benchmark/README.md, end to end).
+    const std::vector<std::size_t> order = internal::spatial_order(starts, h);
+    auto body = [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) results[order[k]] = projector.project_converged(starts[order[k]]);
+    };
     const bool ok = parameters.parallel ? internal::chunked_for<CGAL::Parallel_tag>(starts.size(), body, callback, 64)
                                         : internal::chunked_for<CGAL::Sequential_tag>(starts.size(), body, callback, 64);
-    report.projection_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    report.projection_seconds += seconds_since(t0);
     report.number_of_candidates += starts.size();
     for (const Morphological_projection& r : results) {
       report.number_of_projections += std::size_t(r.projections);
@@ -78,12 +87,14 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   internal::Poisson_disk_grid accepted(h);
   std::vector<std::size_t> front;
   auto accept_results = [&]() {
+    const auto t0 = Clock::now();
     for (const Morphological_projection& r : results) {
       if (r.status != Morphological_projection_status::converged || !accepted.try_insert(r.point)) continue;
       front.push_back(output.size());
       output.push_back(r.point, r.normal);
       if (centers) centers->push_back(r.center);
     }
+    report.selection_seconds += seconds_since(t0);
   };
   auto finish_rate = [&]() {
     report.projections_per_second =
@@ -100,10 +111,12 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
 
   // 1. The input samples, thinned to the spacing, offset by the element's support point along their normal.
   {
+    const auto t0 = Clock::now();
     internal::Poisson_disk_grid thinning(h);
     std::vector<Vector3> starts;
     for (std::size_t i = 0; i < samples.size(); ++i)
       if (thinning.try_insert(samples.points[i])) starts.push_back(projector.offset_seed(i));
+    report.selection_seconds += seconds_since(t0);
     if (!project_all(starts, 0.0, 0.5)) return cancelled();
     accept_results();
   }
@@ -114,6 +127,7 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   const int max_rounds = 100000;
   while (!front.empty() && report.rounds < max_rounds) {
     ++report.rounds;
+    const auto t0 = Clock::now();
     internal::Poisson_disk_grid proposed(0.75 * h);
     std::vector<Vector3> starts;
     for (std::size_t a : front) {
@@ -132,6 +146,7 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
       }
     }
     front.clear();
+    report.selection_seconds += seconds_since(t0);
     if (starts.empty()) break;
     const double done = 1 - std::pow(0.8, report.rounds - 1), next = 1 - std::pow(0.8, report.rounds);
     if (!project_all(starts, 0.5 + 0.5 * done, 0.5 + 0.5 * next)) return cancelled();

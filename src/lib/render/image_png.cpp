@@ -3,6 +3,7 @@
 
 #include <png.h>
 
+#include <cstddef>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -99,7 +100,10 @@ Image read_png(const std::string& path) {
   png_destroy_read_struct(&png, &info, nullptr);
   image = Image(w, h);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) image.at(x, y) = Rgb{rows[y][3 * x], rows[y][3 * x + 1], rows[y][3 * x + 2]};
+    for (int x = 0; x < w; ++x) {
+      const png_bytep pixel = rows[y] + 3 * std::ptrdiff_t(x);
+      image.at(x, y) = Rgb{pixel[0], pixel[1], pixel[2]};
+    }
   return image;
 }
 

@@ -1,5 +1,6 @@
 // Dilation and erosion (Sec. 3.3-3.4) against closed-form results: every output point is checked with the
 // exact distance function of the expected shape, and the expected surface must be covered.
+#include <pmorph/morphology/morphological_projection.h>
 #include <pmorph/morphology/morphology_sampling.h>
 
 #include <pmorph/internal/neighbor_search.h>
@@ -152,9 +153,11 @@ TEST(Morphology, CubeDilatedByACubeIsACube) {
 
 // S + cube(s) = cube(s) + S: the box of half side s rounded by R. Each output point is classified by the
 // part of the cube that touches the sphere there (exact closest feature of the box: 1 face, 2 an edge, 3 a
-// vertex); per class, the largest position error and the worst normal (cosine to the exact normal).
+// vertex); per class, the largest position error, the worst normal (cosine to the exact normal) and the
+// largest error of the support function along the output normal u: a point y of the sum with normal u has
+// y . u = h(u) = R |u|_2 + s |u|_1.
 struct Contact_check {
-  double max_error[4] = {0, 0, 0, 0}, min_normal_cos[4] = {1, 1, 1, 1};
+  double max_error[4] = {0, 0, 0, 0}, min_normal_cos[4] = {1, 1, 1, 1}, max_support_error[4] = {0, 0, 0, 0};
   int count[4] = {0, 0, 0, 0};
 };
 
@@ -167,38 +170,88 @@ Contact_check sphere_dilated_by_a_cube(double R, double s, double h) {
   Contact_check c;
   for (std::size_t i = 0; i < out.size(); ++i) {
     const Vector3& y = out.points[i];
+    const Vector3& u = out.normals[i];
     const int k = int((y.cwiseAbs().array() > s).count());
     const Vector3 exact = (y - box_closest(y, half)).normalized();
     c.max_error[k] = std::max(c.max_error[k], std::abs(pmorph_test::rounded_box_distance(y, half, R)));
-    c.min_normal_cos[k] = std::min(c.min_normal_cos[k], exact.dot(out.normals[i]));
+    c.min_normal_cos[k] = std::min(c.min_normal_cos[k], exact.dot(u));
+    c.max_support_error[k] = std::max(c.max_support_error[k], std::abs(y.dot(u) - (R * u.norm() + s * u.lpNorm<1>())));
     ++c.count[k];
   }
   for (int k = 1; k <= 3; ++k)
-    std::printf("contact %s: %d points, max error %.2e, worst normal cos %.4f\n", k == 1 ? "face" : k == 2 ? "edge" : "vertex",
-                c.count[k], c.max_error[k], c.min_normal_cos[k]);
+    std::printf("contact %s: %d points, max error %.2e, worst normal cos %.6f, max support error %.2e\n",
+                k == 1 ? "face" : k == 2 ? "edge" : "vertex", c.count[k], c.max_error[k], c.min_normal_cos[k],
+                c.max_support_error[k]);
+  return c;
+}
+
+// One dilation for both tests below.
+const Contact_check& sphere_dilated_by_a_cube() {
+  static const Contact_check c = sphere_dilated_by_a_cube(1.0, 0.3, 0.04);
   return c;
 }
 
 TEST(Morphology, SphereDilatedByACubeHasTheSpheresNormalsAtTheCubesVertices) {
   // Where a cube's vertex touches the sphere, the result's normal is the sphere's there, not the cube's
   // (sub)gradient, which is off by up to 55 degrees.
-  const Contact_check c = sphere_dilated_by_a_cube(1.0, 0.3, 0.04);
+  const Contact_check& c = sphere_dilated_by_a_cube();
   ASSERT_GT(c.count[1], 100);
   ASSERT_GT(c.count[3], 100);
   EXPECT_LT(c.max_error[3], 1e-4);
   EXPECT_GT(c.min_normal_cos[3], 0.999);
-  // Face contacts next to an edge share some of the edge's centre error (below).
   EXPECT_LT(c.max_error[1], 1e-3);
   EXPECT_GT(c.min_normal_cos[1], 0.999);
 }
 
-// Known gap: where a cube's edge touches the sphere, B_c(x) is flat to first order along the edge, the
-// centre refinement stops up to ~0.05 away from the true centre, and the point ends on a face of a
-// misplaced cube: position errors up to 4e-3 (0.1 spacing) and face normals instead of the sphere's.
-TEST(Morphology, DISABLED_SphereDilatedByACubeAtTheCubesEdges) {
-  const Contact_check c = sphere_dilated_by_a_cube(1.0, 0.3, 0.04);
+// Where a cube's edge touches the sphere, B_c(x) is flat to first order along the edge: the centre must be
+// placed along it by the curvature (where the sphere's normal is in the edge's normal cone) and the point
+// on the edge, where the result is the rounded box's cylinder (before, the centre stopped up to ~0.05 off
+// and the point ended on a face of a misplaced cube: errors 4e-3 and face normals).
+TEST(Morphology, SphereDilatedByACubeAtTheCubesEdges) {
+  const Contact_check& c = sphere_dilated_by_a_cube();
+  ASSERT_GT(c.count[2], 100);
   EXPECT_LT(c.max_error[2], 2e-3);
   EXPECT_GT(c.min_normal_cos[2], 0.99);
+  EXPECT_LT(c.max_support_error[2], 2e-3);
+}
+
+// project_converged() from arbitrary queries (not the sampler's offset seeds) with a cube: many end
+// not_converged (2000 queries, |q| in [0.3, 2] around the unit sphere, s = 0.3, on a draft of the edge fix:
+// dilation 35 %, erosion 94 %; 3 % of the dilation queries by the P^inf budget, the others because the
+// polish's six rounds did not settle, nearly always with the four-mode table full) and those points lie up
+// to 0.02 (dilation) and 0.07 (erosion) off the result. The status is what tells them apart: every point
+// reported converged must be on the exact result. The sampler starts from offset seeds and keeps only
+// converged points.
+TEST(Morphology, ConvergedStatusOfArbitraryCubeQueriesIsTrustworthy) {
+  const double R = 1.0, s = 0.3;
+  const Analytic_surface sphere(Analytic_surface::sphere, Vector3(R, R, R), pmorph_test::sample_sphere(R, 6000), 0.1);
+  const Vector3 half = Vector3::Constant(s);
+  for (Morphology_side side : {Morphology_side::dilation, Morphology_side::erosion}) {
+    const Morphological_projector<Cube_element> projector(sphere, Cube_element(s), side);
+    // The erosion is {x : every vertex of x + B in the sphere}: max over the vertices of |x + v| = R.
+    const auto error = [&](const Vector3& x) {
+      if (side == Morphology_side::dilation) return std::abs(pmorph_test::rounded_box_distance(x, half, R));
+      double farthest = 0;
+      for (int v = 0; v < 8; ++v)
+        farthest = std::max(farthest, (x + Vector3(v & 1 ? s : -s, v & 2 ? s : -s, v & 4 ? s : -s)).norm());
+      return std::abs(farthest - R);
+    };
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g;
+    std::uniform_real_distribution<double> radius(0.3, 2.0);
+    int counts[4] = {0, 0, 0, 0};
+    double worst_converged = 0;
+    for (int i = 0; i < 500; ++i) {
+      const Vector3 q = radius(rng) * Vector3(g(rng), g(rng), g(rng)).normalized();
+      const Morphological_projection r = projector.project_converged(q);
+      ++counts[int(r.status)];
+      if (r.status == Morphological_projection_status::converged) worst_converged = std::max(worst_converged, error(r.point));
+    }
+    std::printf("%s: converged %d, not_converged %d, undefined %d, wrong_side %d; worst converged error %.2e\n",
+                to_string(side).c_str(), counts[0], counts[1], counts[2], counts[3], worst_converged);
+    EXPECT_GT(counts[0], 0);
+    EXPECT_LT(worst_converged, 1e-3);
+  }
 }
 
 TEST(Morphology, CubeErodedByAnOctahedronIsASmallerCube) {

@@ -99,6 +99,55 @@ TEST(StructuringElement, CubeOctahedronAndLpMatchTheirNormsAndSupportFunctions) 
   }
 }
 
+// The face of a polytope whose normal cone holds a normal (up to a tolerance on its components): its
+// dimension, and along each direction returned the face's centre stays on the element's boundary and on the
+// supporting plane of the exact normal (value 0, b . n = h(n)). Smooth elements have no such faces.
+TEST(StructuringElement, SupportFacesOfTheCubeAndTheOctahedron) {
+  struct Case {
+    Vector3 tilted, exact;
+    int cube, octahedron;
+  };
+  const Case cases[] = {{Vector3(1, 0.02, -0.01), Vector3(1, 0, 0), 2, 0},
+                        {Vector3(1, 1, 0.01), Vector3(1, 1, 0), 1, 1},
+                        {Vector3(1, 0.7, 0.4), Vector3(1, 0.7, 0.4), 0, 0},
+                        {Vector3(1, -1.01, 0.99), Vector3(1, -1, 1), 0, 2}};
+  const Cube_element cube(1.0);
+  const Octahedron_element octa(1.0);
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.6, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+  const Cube_element rotated(1.0, Linf_norm(), r);
+  const auto check = [](const auto& element, const Case& c, int expected) {
+    Vector3 directions[2];
+    const int k = element.support_face_directions(c.tilted.normalized(), 0.05, directions);
+    ASSERT_EQ(k, expected) << c.tilted.transpose();
+    const Vector3 n = c.exact.normalized();
+    // The face's centre: the mean of the support points of the exact normal tilted every way.
+    Vector3 centre = Vector3::Zero();
+    for (int v = 0; v < 8; ++v)
+      centre += element.support_point((n + 1e-6 * Vector3(v & 1 ? 1 : -1, v & 2 ? 1 : -1, v & 4 ? 1 : -1)).normalized());
+    centre /= 8;
+    for (int i = 0; i < k; ++i) {
+      EXPECT_NEAR(directions[i].norm(), 1, 1e-12);
+      for (int j = 0; j < i; ++j) EXPECT_NEAR(directions[i].dot(directions[j]), 0, 1e-12);
+      for (double t : {-0.05, 0.05}) {
+        const Vector3 b = centre + t * directions[i];
+        EXPECT_NEAR(element.value(b), 0, 1e-9);
+        EXPECT_NEAR(b.dot(n), element.extent(n), 1e-9);
+      }
+    }
+  };
+  for (const Case& c : cases) {
+    check(cube, c, c.cube);
+    check(octa, c, c.octahedron);
+    Vector3 plain[2], turned[2];
+    const int k = cube.support_face_directions(c.tilted.normalized(), 0.05, plain);
+    ASSERT_EQ(rotated.support_face_directions(r * c.tilted.normalized(), 0.05, turned), k);
+    for (int i = 0; i < k; ++i) EXPECT_NEAR(std::abs(turned[i].dot(r * plain[i])), 1, 1e-12);
+  }
+  Vector3 directions[2];
+  EXPECT_EQ(Ball_element(1.0).support_face_directions(Vector3(1, 0, 0), 0.05, directions), 0);
+  EXPECT_EQ(Lp_ball_element(1.0, Lp_norm(3)).support_face_directions(Vector3(1, 0, 0), 0.05, directions), 0);
+}
+
 TEST(StructuringElement, LargeExponentDoesNotOverflow) {
   const Lp_ball_element e(1.0, Lp_norm(400));
   EXPECT_NEAR(e.value(Vector3(10, 3, -2)), 9.0, 1e-9);

@@ -129,6 +129,10 @@ class Morphological_projector {
   bool behind_nearest_sample(const Vector3& x) const;
   void to_original_indices(Morphological_projection& r) const;
   void refine_center(const Vector3& x, Morphological_mode& mode, bool on_surface) const;
+  enum class Free_step { converged, moved, failed };
+  int support_face(const Vector3& c, const Vector3& n, double tolerance, Vector3* directions,
+                   Vector3& face_normal) const;
+  Free_step free_step(const Vector3& x, const Vector3* directions, int k, Vector3& c, Vector3& n, double& value) const;
   Vector3 result_normal(const Vector3& x, const Morphological_mode& mode) const;
 
   Element element_;

@@ -17,7 +17,8 @@ namespace pmorph {
 
 /// \name Norm policies of Lp_ball
 /// Each gives the unit ball's gauge `operator()`, its gradient, the support function of the unit ball
-/// (the dual norm), the support point, and the extreme ratios |u|_2 / |u|_p that bound the ball between
+/// (the dual norm), the support point, the directions along the face of the unit ball supporting a
+/// direction (polyhedral norms; `tolerance` on the direction's components), and the extreme ratios |u|_2 / |u|_p that bound the ball between
 /// two Euclidean spheres. The exponent is a compile-time choice so that the sphere pays for nothing else.
 /// @{
 
@@ -35,6 +36,7 @@ struct L2_norm {
   double max_ratio() const { return 1; }
   double min_ratio() const { return 1; }
   double max_gradient_norm() const { return 1; }
+  int support_face_directions(const Vector3&, double, Vector3*) const { return 0; }
   std::string name() const { return "sphere"; }
 };
 
@@ -60,6 +62,21 @@ struct L1_norm {
   double max_ratio() const { return 1; }
   double min_ratio() const { return 1 / std::sqrt(3.0); }
   double max_gradient_norm() const { return std::sqrt(3.0); }
+  // The face supporting d has the vertices sign(d_a) e_a of the components within `tolerance` of the
+  // largest: one (a vertex), two (an edge along their difference) or three (a face, normal to the signs).
+  int support_face_directions(const Vector3& d, double tolerance, Vector3* directions) const {
+    const Vector3 a = d.cwiseAbs();
+    const double m = a.maxCoeff();
+    Vector3 vertices[3];
+    int k = 0;
+    for (int i = 0; i < 3; ++i)
+      if (a[i] >= m - tolerance * d.norm()) vertices[k++] = (d[i] >= 0 ? 1.0 : -1.0) * Vector3::Unit(i);
+    if (k <= 1) return 0;
+    directions[0] = (vertices[1] - vertices[0]).normalized();
+    if (k == 2) return 1;
+    directions[1] = (vertices[0] + vertices[1] - 2 * vertices[2]).normalized();
+    return 2;
+  }
   std::string name() const { return "octahedron"; }
 };
 
@@ -84,6 +101,14 @@ struct Linf_norm {
   double max_ratio() const { return std::sqrt(3.0); }
   double min_ratio() const { return 1; }
   double max_gradient_norm() const { return 1; }
+  // The face supporting d extends along the axes whose components are within `tolerance` of 0: none (a
+  // vertex), one (an edge) or two (a face).
+  int support_face_directions(const Vector3& d, double tolerance, Vector3* directions) const {
+    int k = 0;
+    for (int i = 0; i < 3 && k < 2; ++i)
+      if (std::abs(d[i]) <= tolerance * d.norm()) directions[k++] = Vector3::Unit(i);
+    return k;
+  }
   std::string name() const { return "cube"; }
 };
 
@@ -109,6 +134,10 @@ class Lp_norm {
   double min_ratio() const { return p_ >= 2 ? 1.0 : std::pow(3.0, 0.5 - 1 / p_); }
   // |grad|_2 <= max |w|_2 over |w|_q = 1.
   double max_gradient_norm() const { return std::isinf(q_) || q_ >= 2 ? std::pow(3.0, 0.5 - (std::isinf(q_) ? 0 : 1 / q_)) : 1.0; }
+  // Strictly convex for p > 1 (a unique support point); p = 1 is the octahedron.
+  int support_face_directions(const Vector3& d, double tolerance, Vector3* directions) const {
+    return std::isinf(q_) ? L1_norm().support_face_directions(d, tolerance, directions) : 0;
+  }
   /// "lp:P" with P as the user would type it ("lp:3", "lp:2.5"; up to 15 significant digits).
   std::string name() const {
     std::ostringstream text;
@@ -172,6 +201,17 @@ class Lp_ball {
   /// A point b of B's boundary where b . d = h(d).
   Vector3 support_point(const Vector3& d) const { return s_ * world(norm_.support_point(local(d))); }
   Vector3 support_point_at(const Vector3&, const Vector3& d) const { return support_point(d); }
+  /// Orthonormal directions along the face of B whose outward normals include the unit direction d, up
+  /// to `tolerance` on d's components: 0 for a vertex (and for every strictly convex element), 1 for an
+  /// edge, 2 for a face. Along them B_c(x) is flat where that face touches the surface.
+  int support_face_directions(const Vector3& d, double tolerance, Vector3* directions) const {
+    const int k = norm_.support_face_directions(local(d), tolerance, directions);
+    for (int i = 0; i < k; ++i) directions[i] = world(directions[i]);
+    return k;
+  }
+  int support_face_directions_at(const Vector3&, const Vector3& d, double tolerance, Vector3* directions) const {
+    return support_face_directions(d, tolerance, directions);
+  }
 
   double scale() const { return s_; }
   /// Radius of the smallest origin-centred sphere containing B.

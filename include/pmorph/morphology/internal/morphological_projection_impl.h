@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 namespace pmorph {
 
@@ -22,6 +24,23 @@ struct Mean_shift_neighbor {
   std::uint32_t index;
   double exponent;
 };
+
+// Elements that name the face of B supporting a direction (Lp_ball: edges and faces of the cube and the
+// octahedron). The Euclidean ball has none and keeps its own steps.
+template <typename E, typename = void>
+struct Has_support_faces : std::false_type {};
+template <typename E>
+struct Has_support_faces<E, std::void_t<decltype(std::declval<const E&>().support_face_directions_at(
+                                Vector3(), Vector3(), 0.0, static_cast<Vector3*>(nullptr)))>>
+    : std::bool_constant<!E::is_euclidean_ball> {};
+
+// How far (in the components of a unit normal) the surface normal at a centre may be from the normal cone
+// of an edge or face of the element for that edge or face to be treated as the touching one. A centre d off
+// the contact along an edge tilts the normal by d x curvature; the plain steps left centres up to 0.05 off
+// on a unit sphere sampled at 0.046. A vertex contact within the tolerance costs a failed free step.
+inline constexpr double support_face_tolerance = 0.1;
+// The same once the centre is refined (its normal is then in the touching face's cone to about 1e-3).
+inline constexpr double contact_face_tolerance = 0.01;
 }  // namespace internal
 
 template <typename E>
@@ -401,12 +420,35 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
   // B changes at second order with the tangential position for a ball, at first order otherwise.
   const double step_tolerance = E::is_euclidean_ball ? std::sqrt(2e-4 * element_.scale() * spacing_) : 1e-3 * spacing_;
   double lambda = 1;
-  for (int it = 0; it < 12 && lambda > 1.0 / 16; ++it) {
-    const double h = element_.extent_at(c, n);
+  // Where an edge or a face of the element touches the surface, B_c(x) is flat to first order along it:
+  // the tangent-plane step (whose support point jumps to a vertex with the sign of the normal's tiny
+  // component along the edge) then leaves the centre where it is along the face and moves it only across,
+  // and free_step() places it along the face. A failed free step (the face does not touch: a vertex or a
+  // narrower face does) lowers the tolerance below the normal's largest component along the face.
+  double tolerance = internal::Has_support_faces<E>::value ? internal::support_face_tolerance : -1;
+  const int budget = tolerance > 0 ? 24 : 12;
+  for (int it = 0; it < budget; ++it) {
+    Vector3 directions[2];
+    Vector3 nf = n;
+    const int k = support_face(c, n, tolerance, directions, nf);
+    const double h = element_.extent_at(c, nf);
     if (!(h > 0)) break;
-    const Vector3 target = x - ((x - c).dot(n) / h) * element_.support_point_at(c, n);
+    Vector3 target = x - ((x - c).dot(nf) / h) * element_.support_point_at(c, nf);
+    for (int i = 0; i < k; ++i) target -= (target - c).dot(directions[i]) * directions[i];
     const Vector3 trial = c + lambda * (target - c);
-    if ((trial - c).squaredNorm() < step_tolerance * step_tolerance) break;
+    if (!(lambda > 1.0 / 16) || (trial - c).squaredNorm() < step_tolerance * step_tolerance) {
+      if (k == 0) break;
+      const Vector3 tilt = n;
+      const Free_step r = free_step(x, directions, k, c, n, value);
+      if (r == Free_step::converged) break;
+      if (r == Free_step::failed) {
+        double largest = 0;
+        for (int i = 0; i < k; ++i) largest = std::max(largest, std::abs(tilt.dot(directions[i])) / tilt.norm());
+        tolerance = largest > 0 ? 0.99 * largest : -1;
+      }
+      lambda = 1;
+      continue;
+    }
     const Surface_projection sp = surface_->project(trial);
     if (sp.status != Projection_status::converged) break;
     const double v = element_.value_at(sp.point, x);
@@ -420,6 +462,81 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
   m.center = c;
   m.normal = n;
   m.value = value;
+}
+
+// The face of the element (vertex, edge or face, up to `tolerance` on the components of n; none when it is
+// negative) whose normal cone holds the surface normal n at c: orthonormal directions along it, and n
+// without its components along them (the normal of the planes that face supports). 0 for a vertex and for
+// smooth elements.
+template <typename E>
+int Morphological_projector<E>::support_face(const Vector3& c, const Vector3& n, double tolerance,
+                                             Vector3* directions, Vector3& face_normal) const {
+  face_normal = n;
+  if (!(tolerance >= 0)) return 0;
+  if constexpr (internal::Has_support_faces<E>::value) {
+    const int k = element_.support_face_directions_at(c, n, tolerance, directions);
+    Vector3 m = n;
+    for (int i = 0; i < k; ++i) m -= m.dot(directions[i]) * directions[i];
+    const double l = m.norm();
+    if (k > 0 && l > 0) {
+      face_normal = m / l;
+      return k;
+    }
+  }
+  return 0;
+}
+
+// The centre's position along the touching edge (face) of the element: the minimiser of B_c(x) there is
+// where the surface normal lies in that face's normal cone, i.e. has no component along the `k` directions
+// (B changes at second order along them, like a ball's). Newton's method on those components, their
+// derivatives along the surface from one probe per direction (the surface's curvature); the step is taken
+// when it lowers B_c(x), halved up to three times. A surface flat or concave along the face has no
+// minimiser there (the element then touches with a vertex): failed, as is a step that does not lower B.
+template <typename E>
+typename Morphological_projector<E>::Free_step Morphological_projector<E>::free_step(const Vector3& x,
+                                                                                     const Vector3* d, int k,
+                                                                                     Vector3& c, Vector3& n,
+                                                                                     double& value) const {
+  // Unused rows and columns stay the identity (k = 1).
+  Eigen::Matrix2d moved = Eigen::Matrix2d::Identity(), turned = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d residual = Eigen::Vector2d::Zero();
+  for (int i = 0; i < k; ++i) residual[i] = n.dot(d[i]);
+  for (int j = 0; j < k; ++j) {
+    const Vector3 t = d[j] - d[j].dot(n) * n;
+    const double l = t.norm();
+    if (!(l > 0)) return Free_step::failed;
+    const Surface_projection sp = surface_->project(c + (spacing_ / l) * t);
+    if (sp.status != Projection_status::converged) return Free_step::failed;
+    const Vector3 nj = sign_ * sp.normal;
+    for (int i = 0; i < k; ++i) {
+      moved(i, j) = (sp.point - c).dot(d[i]);
+      turned(i, j) = nj.dot(d[i]) - residual[i];
+    }
+  }
+  // turned = J moved, J the derivative of the normal's components along the face: J must be positive
+  // definite (a surface convex along the face) with a radius of curvature below 1000 element scales.
+  if (!(std::abs(moved.determinant()) > 0)) return Free_step::failed;
+  const Eigen::Matrix2d jacobian = turned * moved.inverse();
+  const Eigen::Matrix2d symmetric = 0.5 * (jacobian + jacobian.transpose());
+  const double min_curvature = 1e-3 / element_.scale();
+  if (!(symmetric(0, 0) > min_curvature) || !(symmetric.determinant() > min_curvature * min_curvature))
+    return Free_step::failed;
+  Eigen::Vector2d step = jacobian.partialPivLu().solve(-residual);
+  const double length = step.norm();
+  if (!(length >= 1e-2 * spacing_)) return length < 1e-2 * spacing_ ? Free_step::converged : Free_step::failed;
+  if (length > element_.scale()) step *= element_.scale() / length;
+  for (int half = 0; half < 4; ++half, step /= 2) {
+    Vector3 trial = c;
+    for (int i = 0; i < k; ++i) trial += step[i] * d[i];
+    const Surface_projection sp = surface_->project(trial);
+    if (sp.status != Projection_status::converged) return Free_step::failed;
+    const double v = element_.value_at(sp.point, x);
+    if (v < value) {
+      value = v, c = sp.point, n = sign_ * sp.normal;
+      return Free_step::moved;
+    }
+  }
+  return Free_step::failed;
 }
 
 // The outward normal of the result at x = c* + b (Appendix A.9). On a smooth input the normal cone of
@@ -575,8 +692,28 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
         if (v < vb) vb = v, best = j;
       }
       f.best = best;
+      const Morphological_mode& m = f.modes[best];
+      if constexpr (internal::Has_support_faces<E>::value) {
+        // The gradient is one face's normal: at an edge contact its steps leave x on that face, inside the
+        // envelope, and each round only halves the gap. The envelope's point is c + b with b the point of
+        // the touching edge (face) nearest x - c, taken within one input spacing of x: on a sharp input
+        // edge the centre's normal is any of its cone, x on the element's face is on the envelope already,
+        // and moving it farther to the edge would leave a band of the result bare.
+        Vector3 directions[2], nf;
+        const int k = snap ? support_face(m.center, m.normal, internal::contact_face_tolerance, directions, nf) : 0;
+        if (k > 0) {
+          Vector3 b = element_.support_point_at(m.center, nf);
+          for (int i = 0; i < k; ++i) b += (x - m.center - b).dot(directions[i]) * directions[i];
+          const Vector3 y = m.center + b;
+          const double moved2 = (y - x).squaredNorm();
+          if (std::abs(element_.value_at(m.center, y)) < tol_ && moved2 > tol_ * tol_ && moved2 < spacing_ * spacing_) {
+            x = y;
+            continue;
+          }
+        }
+      }
       if (std::abs(vb) < tol_) break;
-      const Vector3 g = element_.gradient_at(f.modes[best].center, x);
+      const Vector3 g = element_.gradient_at(m.center, x);
       const double gn = g.norm();
       if (!(gn > 0)) break;
       x -= (vb / gn) * (g / gn);

@@ -120,7 +120,7 @@ bool tight_normal_groups(const std::vector<Vector3>& normals, const std::vector<
     sum[best] += n;
     count[best] += 1;
   }
-  const double total = double(members.size());
+  const auto total = double(members.size());
   double spread = 0;  // Σ |n - mean|² = count (1 - |mean|²) for unit normals
   std::array<Vector3, max_groups> mean;
   int kept = 0;
@@ -146,7 +146,7 @@ double squared_distance_6d(const Vector3& pa, const Vector3& ca, const Vector3& 
 // morphological weights w_ij into the kernel keeps the quadratic form a projection, so m lies in [0, 1].
 double importance(std::size_t i, const std::vector<std::size_t>& nbrs, const std::vector<Vector3>& P,
                   const std::vector<Vector3>& C) {
-  const Eigen::Index n = Eigen::Index(nbrs.size());
+  const auto n = Eigen::Index(nbrs.size());
   if (n == 0) return 1.0;
   Eigen::MatrixXd K(n, n);
   Eigen::VectorXd k(n);
@@ -188,13 +188,13 @@ Local_analysis analyse(std::size_t i, const Neighbor_search& search, const Morph
     ++count;
   });
   if (count < 6) return out;
-  const double w = double(count);
+  const auto w = double(count);
   A /= w;
   b /= w;
   e /= w;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(A);
-  const Vector3 lambda = eig.eigenvalues();  // ascending; they sum to 1 (unit normals)
-  const Eigen::Matrix3d V = eig.eigenvectors();
+  const Vector3& lambda = eig.eigenvalues();  // ascending; they sum to 1 (unit normals)
+  const Eigen::Matrix3d& V = eig.eigenvectors();
   if (lambda[1] < opening_share) return out;
   Feature_kind kind;
   int rank;
@@ -405,9 +405,9 @@ Cell_grid build_grid(const std::vector<Vector3>& points, const std::vector<Vecto
   std::unordered_map<std::uint64_t, std::uint32_t> block_of_key;
   for (std::size_t c = 0; c < cells; ++c) {
     const std::uint64_t k = g.cell_key[c];
-    const std::int64_t x = std::int64_t((k >> (2 * Cell_grid::bits)) & mask);
-    const std::int64_t y = std::int64_t((k >> Cell_grid::bits) & mask);
-    const std::int64_t z = std::int64_t(k & mask);
+    const auto x = std::int64_t((k >> (2 * Cell_grid::bits)) & mask);
+    const auto y = std::int64_t((k >> Cell_grid::bits) & mask);
+    const auto z = std::int64_t(k & mask);
     int slot = 0;
     for (std::int64_t dx = -1; dx <= 1; ++dx)
       for (std::int64_t dy = -1; dy <= 1; ++dy)

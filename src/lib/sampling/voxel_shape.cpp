@@ -18,7 +18,7 @@ Triangle_soup voxel_shape_soup(int nx, int ny, int nz, const std::function<bool(
   };
   Triangle_soup soup;
   auto corner = [&](int i, int j, int k) {
-    soup.vertices.push_back(origin + voxel_size * Vector3(i, j, k));
+    soup.vertices.emplace_back(origin + voxel_size * Vector3(i, j, k));
     return soup.vertices.size() - 1;
   };
   // For each axis and direction, the face's four corners in counter-clockwise order seen from outside.

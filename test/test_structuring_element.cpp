@@ -1,5 +1,6 @@
 // Structuring elements (Sec. 3.2) against closed forms, brute-force support functions and finite differences.
 #include <pmorph/structuring_element/structuring_element.h>
+#include <pmorph/structuring_element/varying_scale.h>
 
 #include "analytic_surfaces.h"
 
@@ -250,4 +251,29 @@ TEST(StructuringElement, SpatiallyVaryingScale) {
   EXPECT_NEAR(e.extent_at(c, Vector3::UnitY()), 0.2, 1e-12);
   EXPECT_NEAR(e.reflection().value_at(c, x), 0.3, 1e-12);
   EXPECT_THROW(Spatially_varying_element<Ball_element>({}, 1, 1), Parameter_error);
+}
+
+TEST(StructuringElement, LinearScaleRampOnLpBalls) {
+  const Linear_scale_ramp ramp{Vector3(-1, 0, 0), Vector3(1, 0, 0), 0.1, 0.3};
+  EXPECT_NEAR(ramp(Vector3(-1, 5, 2)), 0.1, 1e-15);
+  EXPECT_NEAR(ramp(Vector3(0, -3, 7)), 0.2, 1e-15);
+  EXPECT_NEAR(ramp(Vector3(3, 0, 0)), 0.3, 1e-15);  // constant beyond the ends
+  EXPECT_NEAR(ramp(Vector3(-7, 1, 0)), 0.1, 1e-15);
+  // A cube of half side s(c): at c = (0.5, 0, 0), s = 0.25.
+  const auto cube = make_varying_scale_element(Cube_element(1.0), ramp);
+  EXPECT_NEAR(cube.value_at(Vector3(0.5, 0, 0), Vector3(0.5, 0.1, 0.4)), 0.4 - 0.25, 1e-12);
+  EXPECT_NEAR(cube.extent_at(Vector3(0.5, 0, 0), Vector3::UnitY()), 0.25, 1e-12);
+  EXPECT_NEAR(cube.bounding_radius(), 0.3 * std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(cube.inner_radius(), 0.1, 1e-12);
+  // The rotation is kept: a cube turned by 45 degrees about z reaches (0.3, 0.3, 0) with |R^T y|_inf = 0.3 sqrt 2.
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(M_PI / 4, Vector3::UnitZ()).toRotationMatrix();
+  const auto turned = make_varying_scale_element(Cube_element(1.0, Linf_norm(), turn), ramp);
+  EXPECT_NEAR(turned.value_at(Vector3::Zero(), Vector3(0.3, 0.3, 0)), 0.3 * std::sqrt(2.0) - 0.2, 1e-12);
+  // Scales outside the given bounds are clamped to them.
+  const auto clamped = make_varying_scale_element(Ball_element(1.0), [](const Vector3& c) { return c.x(); }, 0.1, 0.5);
+  EXPECT_NEAR(clamped.value_at(Vector3(2, 0, 0), Vector3(2, 1, 0)), 1 - 0.5, 1e-12);
+  EXPECT_NEAR(clamped.value_at(Vector3(-2, 0, 0), Vector3(-2, 1, 0)), 1 - 0.1, 1e-12);
+  EXPECT_NEAR(clamped.value_at(Vector3(0.3, 0, 0), Vector3(0.3, 1, 0)), 1 - 0.3, 1e-12);
+  EXPECT_THROW(make_varying_scale_element(Ball_element(1.0), ramp, 0, 1), Parameter_error);
+  EXPECT_THROW(make_varying_scale_element(Ball_element(1.0), ramp, 0.5, 0.4), Parameter_error);
 }

@@ -17,7 +17,7 @@
 #include <pmorph/morphology/morphology_sequence.h>
 #include <pmorph/sampling/mesh_sampling.h>
 
-#include "../test/mesh_offset_reference.h"
+#include "comparison_common.h"
 
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 
@@ -33,15 +33,10 @@
 
 using namespace pmorph;
 using Clock = std::chrono::steady_clock;
+using pmorph_bench::cgal_data;
+using pmorph_bench::percentile;
 
 namespace {
-
-std::string data(const std::string& relative) { return std::string(PMORPH_CGAL_DATA_DIR) + "/" + relative; }
-
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[std::size_t(q * double(v.size() - 1))];
-}
 
 Vector3 vec(const Triangle_mesh::Point& p) { return Vector3(p.x(), p.y(), p.z()); }
 
@@ -121,7 +116,7 @@ int main(int argc, char** argv) {
   const double s_fraction = (argc > 2 ? std::atof(argv[2]) : 3) / 100;
   const double input_fraction = (argc > 3 ? std::atof(argv[3]) : 0.2) / 100;
   const double delta_fraction = (argc > 4 ? std::atof(argv[4]) : 0.1) / 100;
-  const Triangle_mesh mesh = read_triangle_mesh(data("meshes/fandisk.off"));
+  const Triangle_mesh mesh = read_triangle_mesh(cgal_data("meshes/fandisk.off"));
   const pmorph_test::Mesh_offset_reference reference(mesh);
   const double diagonal = reference.diagonal();
   Mesh_sampling_options options;

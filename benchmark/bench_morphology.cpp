@@ -7,7 +7,7 @@
 #include <pmorph/morphology/morphology_sampling.h>
 #include <pmorph/sampling/mesh_sampling.h>
 
-#include "../test/mesh_offset_reference.h"
+#include "comparison_common.h"
 
 #include <tbb/global_control.h>
 
@@ -21,18 +21,13 @@
 
 using namespace pmorph;
 using Clock = std::chrono::steady_clock;
+using pmorph_bench::cgal_data;
+using pmorph_bench::percentile;
 
 namespace {
 
-std::string data(const std::string& relative) { return std::string(PMORPH_CGAL_DATA_DIR) + "/" + relative; }
-
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[std::size_t(q * double(v.size() - 1))];
-}
-
 void accuracy() {
-  const Triangle_mesh mesh = read_triangle_mesh(data("meshes/fandisk.off"));
+  const Triangle_mesh mesh = read_triangle_mesh(cgal_data("meshes/fandisk.off"));
   const pmorph_test::Mesh_offset_reference reference(mesh);
   const double diagonal = reference.diagonal();
   Mesh_sampling_options options;
@@ -44,35 +39,36 @@ void accuracy() {
               input.size());
   std::printf("| operation | points | RMS | p99 | max | coverage p99 / spacing | coverage max / spacing | P_SE | wall s | CPU s | P_SE per CPU-s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const bool closest : {true, false})
-  for (Morphology_side side : {Morphology_side::dilation, Morphology_side::erosion}) {
-    const double offset = side == Morphology_side::dilation ? s : -s;
-    Morphology_sampling_parameters p;
-    p.spacing = h;
-    p.projection.closest_sample_ball = closest;
-    Oriented_point_cloud out;
-    const auto t0 = Clock::now();
-    const std::clock_t c0 = std::clock();
-    const Morphology_report rep = sample_morphology(*surface, Ball_element(s), side, p, out);
-    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-    std::vector<double> errors;
-    double sum = 0;
-    for (const Vector3& x : out.points) {
-      const double e = std::abs(reference.signed_distance(x) - offset) / diagonal;
-      errors.push_back(e);
-      sum += e * e;
+  for (const bool closest : {true, false}) {
+    for (Morphology_side side : {Morphology_side::dilation, Morphology_side::erosion}) {
+      const double offset = side == Morphology_side::dilation ? s : -s;
+      Morphology_sampling_parameters p;
+      p.spacing = h;
+      p.projection.closest_sample_ball = closest;
+      Oriented_point_cloud out;
+      const auto t0 = Clock::now();
+      const std::clock_t c0 = std::clock();
+      const Morphology_report rep = sample_morphology(*surface, Ball_element(s), side, p, out);
+      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+      std::vector<double> errors;
+      double sum = 0;
+      for (const Vector3& x : out.points) {
+        const double e = std::abs(reference.signed_distance(x) - offset) / diagonal;
+        errors.push_back(e);
+        sum += e * e;
+      }
+      const std::vector<Vector3> ref = reference.offset_surface_points(input, offset, 2);
+      const internal::Neighbor_search search(out.points);
+      std::vector<double> coverage;
+      for (const Vector3& r : ref) coverage.push_back((search.point(search.nearest(r)) - r).norm() / h);
+      std::printf("| %s, %s | %zu | %.2e | %.2e | %.2e | %.2f | %.2f | %zu | %.1f | %.1f | %.0f |\n", to_string(side).c_str(),
+                  closest ? "closest sample" : "mean shift",
+                  out.size(), std::sqrt(sum / double(errors.size())), percentile(errors, 0.99), percentile(errors, 1.0),
+                  percentile(coverage, 0.99), percentile(coverage, 1.0), rep.number_of_projections, seconds, cpu,
+                  double(rep.number_of_projections) / cpu);
+      std::fflush(stdout);
     }
-    const std::vector<Vector3> ref = reference.offset_surface_points(input, offset, 2);
-    const internal::Neighbor_search search(out.points);
-    std::vector<double> coverage;
-    for (const Vector3& r : ref) coverage.push_back((search.point(search.nearest(r)) - r).norm() / h);
-    std::printf("| %s, %s | %zu | %.2e | %.2e | %.2e | %.2f | %.2f | %zu | %.1f | %.1f | %.0f |\n", to_string(side).c_str(),
-                closest ? "closest sample" : "mean shift",
-                out.size(), std::sqrt(sum / double(errors.size())), percentile(errors, 0.99), percentile(errors, 1.0),
-                percentile(coverage, 0.99), percentile(coverage, 1.0), rep.number_of_projections, seconds, cpu,
-                double(rep.number_of_projections) / cpu);
-    std::fflush(stdout);
   }
   std::printf("\n(errors relative to the bounding-box diagonal; goals: RMS <= 2e-4, p99 <= 1e-3, max <= 3e-3, "
               "coverage p99 <= 1.5)\n\n");
@@ -146,9 +142,10 @@ Query_sets make_queries(const Oriented_point_cloud& samples, double s, std::size
 void print_rate(const std::string& model, std::size_t points, const std::string& element, const std::string& queries,
                 int threads, std::size_t n, const Timing& t, double anchor_cpu_rate) {
   const double cpu_rate = double(n) / t.cpu;
+  char ratio[32] = "";
+  if (anchor_cpu_rate > 0) std::snprintf(ratio, sizeof ratio, "%.2fx", cpu_rate / anchor_cpu_rate);
   std::printf("| %s | %zu | %s | %s | %d | %.3g | %.3g | %s |\n", model.c_str(), points, element.c_str(),
-              queries.c_str(), threads, double(n) / t.wall, cpu_rate,
-              anchor_cpu_rate > 0 ? (std::to_string(int(std::lround(cpu_rate / anchor_cpu_rate))) + "x").c_str() : "");
+              queries.c_str(), threads, double(n) / t.wall, cpu_rate, ratio);
   std::fflush(stdout);
 }
 
@@ -186,14 +183,16 @@ std::vector<double> throughput_rows(const std::string& model, const Point_set_su
   return rates;
 }
 
-const char* rate_header =
-    "| model | points | element | queries | threads | P_SE/s (wall) | P_SE per CPU-second | CPU rate / mean shift |\n"
-    "|---|---|---|---|---|---|---|---|\n";
+// The rate table's header; the last column is the CPU rate over that of `anchor` (1 thread, same queries).
+std::string rate_header(const std::string& anchor) {
+  return "| model | points | element | queries | threads | P_SE/s (wall) | P_SE per CPU-second | CPU rate / " + anchor +
+         " |\n|---|---|---|---|---|---|---|---|\n";
+}
 
 // Only the sphere's closest-sample path (for profiling and quick re-measurements).
 void throughput_sphere() {
-  std::printf("%s", rate_header);
-  const Triangle_mesh mesh = read_triangle_mesh(data("meshes/fandisk.off"));
+  std::printf("%s", rate_header("mean shift").c_str());
+  const Triangle_mesh mesh = read_triangle_mesh(cgal_data("meshes/fandisk.off"));
   const Oriented_point_cloud input = sample_to_count(mesh, 1200000);
   const auto surface = make_point_set_surface(Surface_kind::apss, input, Pss_parameters());
   const double s = 0.03 * pmorph_test::Mesh_offset_reference(mesh).diagonal();
@@ -204,8 +203,8 @@ void throughput_sphere() {
 
 void throughput() {
   std::printf("## Throughput of the morphological projection P_SE on a 1.2M-point fandisk (s = 3 %%)\n\n");
-  std::printf("%s", rate_header);
-  const Triangle_mesh mesh = read_triangle_mesh(data("meshes/fandisk.off"));
+  std::printf("%s", rate_header("mean shift").c_str());
+  const Triangle_mesh mesh = read_triangle_mesh(cgal_data("meshes/fandisk.off"));
   const Oriented_point_cloud input = sample_to_count(mesh, 1200000);
   const auto surface = make_point_set_surface(Surface_kind::apss, input, Pss_parameters());
   const pmorph_test::Mesh_offset_reference reference(mesh);
@@ -242,9 +241,12 @@ void throughput() {
 }
 
 // The paper's Table 1 on CGAL data models sampled to its sizes (75k ... 1.2M points), s = 3 % of the
-// diagonal, queries: the dilation's seeds.
+// diagonal, queries: the dilation's seeds and offsets; the cube and the point-sampled element against the
+// sphere of the same run (the machine is shared: only same-run ratios compare).
 void table1() {
-  std::printf("## Table 1 on CGAL data models (s = 3 %% of the diagonal)\n\n%s", rate_header);
+  std::printf("## Table 1 on CGAL data models (s = 3 %% of the diagonal)\n\n");
+  pmorph_bench::print_load();
+  std::printf("\n%s", rate_header("sphere").c_str());
   struct Model {
     const char* file;
     std::size_t points;
@@ -253,18 +255,20 @@ void table1() {
                          Model{"meshes/armadillo.off", 255000}, Model{"meshes/elephant.off", 400000},
                          Model{"meshes/bunny00.off", 880000}, Model{"meshes/lion.off", 1100000},
                          Model{"meshes/fandisk.off", 1200000}}) {
-    const Triangle_mesh mesh = read_triangle_mesh(data(m.file));
+    const Triangle_mesh mesh = read_triangle_mesh(cgal_data(m.file));
     const Oriented_point_cloud input = sample_to_count(mesh, m.points);
     const auto surface = make_point_set_surface(Surface_kind::apss, input, Pss_parameters());
     const pmorph_test::Mesh_offset_reference reference(mesh);
     const double s = 0.03 * reference.diagonal();
     const Query_sets q = make_queries(input, s, 300000);
     const std::string name = std::string(m.file).substr(7);
-    throughput_rows(name, *surface, Ball_element(s), "sphere", q, 300000, {});
-    throughput_rows(name, *surface, Cube_element(s), "cube", q, 10000, {});
-    throughput_rows(name, *surface, Point_sampled_element(sampled_octahedron(), s), "points (octahedron)", q, 1000, {});
+    const std::vector<double> sphere = throughput_rows(name, *surface, Ball_element(s), "sphere", q, 300000, {});
+    throughput_rows(name, *surface, Cube_element(s), "cube", q, 10000, {}, sphere);
+    throughput_rows(name, *surface, Point_sampled_element(sampled_octahedron(), s), "points (octahedron)", q, 1000, {},
+                    sphere);
   }
   std::printf("\n");
+  pmorph_bench::print_load();
 }
 
 }  // namespace

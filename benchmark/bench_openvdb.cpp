@@ -183,12 +183,6 @@ void print_breakdown(const pmorph::Morphology_report& report, const Timing& run,
   std::fflush(stdout);
 }
 
-void print_load() {
-  double load[3] = {0, 0, 0};
-  if (getloadavg(load, 3) == 3) std::printf("(load average at this point: %.2f %.2f %.2f)\n", load[0], load[1], load[2]);
-  std::fflush(stdout);
-}
-
 // pmorph and OpenVDB for one operation, 1 and 2 threads, `repeats` alternate runs each; accuracy of the last.
 void compare(const Fandisk& fandisk, const Point_set& input, const Vdb_mesh& mesh, Operation op, double s,
              double spacing, int repeats, const std::function<Error_stats(const std::vector<Vector3>&)>& error,
@@ -276,11 +270,7 @@ void table2(const Fandisk& fandisk, const Vdb_mesh& mesh, const std::string& wri
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  std::string write_dir;
-  if (args.size() >= 2 && args[args.size() - 2] == "--write") {
-    write_dir = args.back();
-    args.resize(args.size() - 2);
-  }
+  const std::string write_dir = take_write_option(args);
   const std::string what = args.empty() ? "dilate" : args[0];
   const int repeats = args.size() > 1 ? std::max(1, std::atoi(args[1].c_str())) : 2;
   openvdb::initialize();

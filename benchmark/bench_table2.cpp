@@ -227,11 +227,7 @@ void run(const Fandisk& fandisk, const pmorph::Oriented_point_cloud& samples, El
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  std::string write_dir;
-  if (args.size() >= 2 && args[args.size() - 2] == "--write") {
-    write_dir = args.back();
-    args.resize(args.size() - 2);
-  }
+  const std::string write_dir = take_write_option(args);
   const std::string what = args.empty() ? "both" : args[0];
   if (what != "sphere" && what != "cube" && what != "both") {
     std::fprintf(stderr, "usage: bench_table2 [sphere|cube|both] [--write DIR]\n");

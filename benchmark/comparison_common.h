@@ -1,6 +1,6 @@
-// Shared by the comparison benchmarks (bench_openvdb, bench_table2): fandisk, its sampling, pmorph's public
-// dilation / closing / opening on a CGAL::Point_set_3, timers, and the accuracy measures every method's
-// output goes through in the same way.
+// Shared by the benchmarks (bench_openvdb, bench_table2, bench_morphology, bench_closing_opening): CGAL's data
+// files, fandisk, its sampling, pmorph's public dilation / closing / opening on a CGAL::Point_set_3, timers,
+// percentiles, the --write option, and the accuracy measures every method's output goes through in the same way.
 #ifndef PMORPH_BENCHMARK_COMPARISON_COMMON_H
 #define PMORPH_BENCHMARK_COMPARISON_COMMON_H
 
@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <iterator>
 #include <string>
@@ -37,6 +38,29 @@ using Clock = std::chrono::steady_clock;
 
 inline std::string cgal_data(const std::string& relative) {
   return std::string(PMORPH_CGAL_DATA_DIR) + "/" + relative;
+}
+
+/// The element of rank floor(q (n - 1)) of `v` in increasing order (q = 0.99: the 99th percentile, q = 1:
+/// the maximum); 0 for an empty `v`.
+inline double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[std::size_t(q * double(v.size() - 1))];
+}
+
+/// The load average, printed beside the figures (the machine is shared).
+inline void print_load() {
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) == 3) std::printf("(load average at this point: %.2f %.2f %.2f)\n", load[0], load[1], load[2]);
+  std::fflush(stdout);
+}
+
+/// Removes a trailing `--write DIR` from the command-line arguments and returns DIR ("" when absent): where
+/// the comparison benchmarks write their outputs for `pmorph render`.
+inline std::string take_write_option(std::vector<std::string>& args) {
+  if (args.size() < 2 || args[args.size() - 2] != "--write") return {};
+  std::string dir = args.back();
+  args.resize(args.size() - 2);
+  return dir;
 }
 
 /// Wall and process-CPU time of one measured call.

@@ -53,7 +53,7 @@ pmorph::Oriented_point_cloud noisy_torus(std::size_t n, double noise, unsigned s
 double torus_distance(const Vector3& x) { return std::hypot(std::hypot(x.x(), x.y()) - 1.0, x.z()) - 0.4; }
 
 struct Run {
-  double rate = 0, failed = 0, unconverged = 0, rms = 0, iterations = 0, last_step = 0;
+  double rate = 0, failed = 0, too_far = 0, unstable = 0, unconverged = 0, rms = 0, iterations = 0, last_step = 0;
 };
 
 template <typename Distance>
@@ -68,13 +68,17 @@ Run run(const pmorph::Point_set_surface& s, const std::vector<Vector3>& queries,
   r.rate = double(queries.size()) / seconds;
   double se = 0;
   for (const auto& p : out) {
-    // Failed: no usable fit (too far, unstable), Ponca's UNSTABLE/UNDEFINED. Unconverged: budget ran out.
-    if (p.status == pmorph::Projection_status::too_far || p.status == pmorph::Projection_status::unstable) ++r.failed;
+    // Failed: too far (no sample within the support of the query) or an unstable fit (Ponca's UNDEFINED and
+    // UNSTABLE), counted apart. Unconverged: the budget ran out.
+    if (p.status == pmorph::Projection_status::too_far) ++r.too_far;
+    if (p.status == pmorph::Projection_status::unstable) ++r.unstable;
     if (p.status == pmorph::Projection_status::not_converged) ++r.unconverged;
     se += std::pow(distance(p.point), 2);
     r.iterations += p.iterations;
   }
-  r.failed /= double(out.size());
+  r.too_far /= double(out.size());
+  r.unstable /= double(out.size());
+  r.failed = r.too_far + r.unstable;
   r.unconverged /= double(out.size());
   r.iterations /= double(out.size());
   r.rms = std::sqrt(se / double(out.size()));
@@ -120,7 +124,7 @@ int main(int argc, char** argv) {
   std::printf("Sphere: %zu samples, noise %.3f, %zu queries %.2f off the surface, support %.5f (30 samples in reach),\n"
               "at most 5 fits per projection, tolerance 1e-7 x support\n\n",
               n, noise, queries.size(), offset, h);
-  std::printf("| model | threads | projections/s | failed | budget out (step > 1e-7 h) | mean fits | RMS to the unit sphere |\n");
+  std::printf("| model | threads | projections/s | failed (too far / unstable fit) | budget out (step > 1e-7 h) | mean fits | RMS to the unit sphere |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   pmorph::Pss_parameters prm;
   prm.scale = h;
@@ -129,8 +133,9 @@ int main(int argc, char** argv) {
     const auto s = pmorph::make_point_set_surface(kind, cloud, prm);
     for (int threads : {1, 2}) {
       const Run r = run(*s, queries, threads, [](const Vector3& x) { return x.norm() - 1; });
-      std::printf("| %s | %d | %.0f | %.2f %% | %.2f %% | %.2f | %.2e |\n", pmorph::to_string(kind).c_str(), threads,
-                  r.rate, 100 * r.failed, 100 * r.unconverged, r.iterations, r.rms);
+      std::printf("| %s | %d | %.0f | %.3f %% (%.3f / %.3f) | %.2f %% | %.2f | %.2e |\n", pmorph::to_string(kind).c_str(),
+                  threads, r.rate, 100 * r.failed, 100 * r.too_far, 100 * r.unstable, 100 * r.unconverged,
+                  r.iterations, r.rms);
     }
   }
   // Accuracy with the default (automatic) scale and iteration budget on smaller clouds.

@@ -3,6 +3,7 @@
 #include "io_util.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -272,6 +273,9 @@ Ply_data parse_ply(const std::string& path, const std::string& bytes, bool want_
         double count = 0;
         read_value(p.count_type, "the length of list '" + p.name + "'", count);
         if (count < 0) fail(path, where() + ": negative length of list '" + p.name + "'");
+        // A float-typed length may hold anything: only whole counts a 32-bit index can reach are lengths.
+        if (!(count <= 4294967295.0) || count != std::floor(count))
+          fail(path, where() + ": invalid length of list '" + p.name + "' (" + std::to_string(count) + ")");
         const bool keep = is_face && static_cast<int>(i) == face_list;
         if (keep) {
           data.faces.emplace_back();

@@ -19,10 +19,20 @@ if(PMORPH_FUZZ AND NOT PMORPH_SANITIZE MATCHES "address")
   message(FATAL_ERROR "PMORPH_FUZZ needs -DPMORPH_SANITIZE=address,undefined (the fuzzers link the library)")
 endif()
 
-# CGAL templates compile slowly: reuse objects across clean builds when ccache is there.
+# CGAL templates compile slowly: reuse objects across clean builds when ccache is there (unless another
+# launcher is given, e.g. a timing wrapper through the CMAKE_CXX_COMPILER_LAUNCHER environment variable).
 find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+# lld links the ~60 executables of a CI run (tests, examples, fuzzers; -g objects in the sanitizer trees)
+# in a fraction of GNU ld's CPU time; GNU ld stays the fallback when lld is not installed.
+option(PMORPH_USE_LLD "Link with lld (ld.lld) when it is installed" ON)
+if(PMORPH_USE_LLD)
+  find_program(PMORPH_LLD_PROGRAM ld.lld)
+  if(PMORPH_LLD_PROGRAM)
+    add_link_options(-fuse-ld=lld)
+  endif()
 endif()
 
 find_package(CGAL REQUIRED)

@@ -13,12 +13,9 @@ foreach(format ply xyz off obj stl)
   pmorph_project_warnings(fuzz_${format})
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
 endforeach()
-# The CLI's parameter parsers (sizes, elements, camera, transforms, chain steps), with the CLI sources
-# that hold them.
-add_executable(fuzz_cli_params fuzz_cli_params.cpp
-  ${PROJECT_SOURCE_DIR}/src/cli/cli.cpp ${PROJECT_SOURCE_DIR}/src/cli/camera_options.cpp
-  ${PROJECT_SOURCE_DIR}/src/cli/morphology_options.cpp ${PROJECT_SOURCE_DIR}/src/cli/io_options.cpp)
-target_include_directories(fuzz_cli_params PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
-target_link_libraries(fuzz_cli_params PRIVATE pmorph::pmorph CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The CLI's parameter parsers (sizes, elements, camera, transforms, chain steps), with the CLI's objects
+# that hold them (src/cli/CMakeLists.txt).
+add_executable(fuzz_cli_params fuzz_cli_params.cpp)
+target_link_libraries(fuzz_cli_params PRIVATE pmorph_cli_options)
 pmorph_project_warnings(fuzz_cli_params)
 target_link_options(fuzz_cli_params PRIVATE -fsanitize=fuzzer)

@@ -23,6 +23,37 @@ using pmorph_test::Cli_run;
 
 constexpr int input_points = 3000;
 
+// The report's fields against the file: counts, the parameters used (element, size, spacing, surface),
+// timings, and the number of morphological projections with their rate.
+void expect_report_matches(const nlohmann::json& j, const std::string& command, const std::string& output_path,
+                           const pmorph::Oriented_point_cloud& result) {
+  EXPECT_EQ(j.at("command"), command);
+  EXPECT_EQ(j.at("input").at("points"), input_points);
+  EXPECT_EQ(j.at("input").at("normals"), "file");
+  EXPECT_EQ(j.at("output").at("path"), output_path);
+  EXPECT_EQ(j.at("output").at("points"), result.size());
+  EXPECT_EQ(j.at("output").at("normals"), true);
+  const nlohmann::json& m = j.at("morphology");
+  EXPECT_EQ(m.at("operation"), command);
+  EXPECT_EQ(m.at("status"), "success");
+  EXPECT_EQ(m.at("points"), result.size());
+  EXPECT_EQ(m.at("surface"), "apss");
+  EXPECT_GT(m.at("pss_support").get<double>(), 0);
+  // Every starting point costs at least one P_SE, and only converged ones can become output points.
+  const std::size_t projections = m.at("projections"), starts = m.at("starting_points");
+  const std::size_t rejected = m.at("not_converged").get<std::size_t>() + m.at("wrong_side").get<std::size_t>();
+  EXPECT_GE(projections, starts);
+  EXPECT_GE(starts, result.size() + rejected);
+  EXPECT_GE(m.at("growing_rounds").get<int>(), 1);
+  const double projection_seconds = m.at("projection_seconds"), seconds = m.at("seconds");
+  EXPECT_GT(projection_seconds, 0);
+  EXPECT_LE(projection_seconds, seconds);
+  EXPECT_NEAR(m.at("projections_per_second").get<double>(), double(projections) / projection_seconds,
+              1e-9 * double(projections) / projection_seconds);
+  EXPECT_GE(j.at("input").at("seconds").get<double>(), 0);
+  EXPECT_GE(j.at("output").at("seconds").get<double>(), 0);
+}
+
 class Cli_morphology : public pmorph_test::Cli_test {
  protected:
   // The unit sphere (a Fibonacci sampling, exact outward normals): APSS reproduces it exactly, so the
@@ -48,6 +79,24 @@ class Cli_morphology : public pmorph_test::Cli_test {
     const Cli_run r = run("--json --quiet " + args);
     EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
     return r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+  }
+
+  /// `pmorph --json ARGS` for a morphology command writing `path`: the report checked against the file read
+  /// back (expect_report_matches), which is returned; empty (with a failure recorded) when the run failed.
+  pmorph::Oriented_point_cloud run_morphology(const std::string& command, const std::string& args,
+                                              const std::string& path, nlohmann::json& report) const {
+    report = run_json(args);
+    if (!report.contains("morphology")) {
+      ADD_FAILURE() << command << ": no morphology report";
+      return {};
+    }
+    pmorph::Oriented_point_cloud result = read_with_normals(path);
+    if (result.size() <= 100) {
+      ADD_FAILURE() << command << ": " << result.size() << " points";
+      return {};
+    }
+    expect_report_matches(report, command, path, result);
+    return result;
   }
 
   static pmorph::Oriented_point_cloud read_with_normals(const std::string& path) {
@@ -85,47 +134,15 @@ class Cli_morphology : public pmorph_test::Cli_test {
   pmorph::Oriented_point_cloud input_;
 };
 
-// The report's fields against the file: counts, the parameters used (element, size, spacing, surface),
-// timings, and the number of morphological projections with their rate.
-void expect_report_matches(const nlohmann::json& j, const std::string& command, const std::string& output_path,
-                           const pmorph::Oriented_point_cloud& result) {
-  EXPECT_EQ(j.at("command"), command);
-  EXPECT_EQ(j.at("input").at("points"), input_points);
-  EXPECT_EQ(j.at("input").at("normals"), "file");
-  EXPECT_EQ(j.at("output").at("path"), output_path);
-  EXPECT_EQ(j.at("output").at("points"), result.size());
-  EXPECT_EQ(j.at("output").at("normals"), true);
-  const nlohmann::json& m = j.at("morphology");
-  EXPECT_EQ(m.at("operation"), command);
-  EXPECT_EQ(m.at("status"), "success");
-  EXPECT_EQ(m.at("points"), result.size());
-  EXPECT_EQ(m.at("surface"), "apss");
-  EXPECT_GT(m.at("pss_support").get<double>(), 0);
-  // Every starting point costs at least one P_SE, and only converged ones can become output points.
-  const std::size_t projections = m.at("projections"), starts = m.at("starting_points");
-  const std::size_t rejected = m.at("not_converged").get<std::size_t>() + m.at("wrong_side").get<std::size_t>();
-  EXPECT_GE(projections, starts);
-  EXPECT_GE(starts, result.size() + rejected);
-  EXPECT_GE(m.at("growing_rounds").get<int>(), 1);
-  const double projection_seconds = m.at("projection_seconds"), seconds = m.at("seconds");
-  EXPECT_GT(projection_seconds, 0);
-  EXPECT_LE(projection_seconds, seconds);
-  EXPECT_NEAR(m.at("projections_per_second").get<double>(), double(projections) / projection_seconds,
-              1e-9 * double(projections) / projection_seconds);
-  EXPECT_GE(j.at("input").at("seconds").get<double>(), 0);
-  EXPECT_GE(j.at("output").at("seconds").get<double>(), 0);
-}
-
 TEST_F(Cli_morphology, DilateAndErodeJsonDescribesTheFileWritten) {
   const double s = 0.2, h = 0.08;
   for (const std::string command : {"dilate", "erode"}) {
     const std::string path = file(command + ".ply");
-    const nlohmann::json j = run_json("--threads 2 " + command + " " + in() + " -o '" + path +
-                                      "' --se sphere --size 0.2 --spacing 0.08");
-    ASSERT_TRUE(j.contains("morphology")) << command;
-    const pmorph::Oriented_point_cloud result = read_with_normals(path);
-    ASSERT_GT(result.size(), 100u) << command;
-    expect_report_matches(j, command, path, result);
+    nlohmann::json j;
+    const pmorph::Oriented_point_cloud result = run_morphology(
+        command, "--threads 2 " + command + " " + in() + " -o '" + path + "' --se sphere --size 0.2 --spacing 0.08",
+        path, j);
+    if (result.empty()) continue;
     const nlohmann::json& m = j.at("morphology");
     EXPECT_EQ(m.at("element"), "sphere");
     EXPECT_EQ(m.at("size").get<double>(), s);
@@ -156,15 +173,14 @@ TEST_F(Cli_morphology, DefaultsAndPercentagesAreReportedResolved) {
   for (const Vector3& p : input_.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double diagonal = (hi - lo).norm(), s = 0.1 * diagonal;
   const std::string path = file("d.ply");
-  const nlohmann::json j = run_json("dilate " + in() + " -o '" + path + "' --size 10%");
-  ASSERT_TRUE(j.contains("morphology"));
+  nlohmann::json j;
+  const pmorph::Oriented_point_cloud result = run_morphology("dilate", "dilate " + in() + " -o '" + path + "' --size 10%", path, j);
+  ASSERT_FALSE(result.empty());
   const nlohmann::json& m = j.at("morphology");
   EXPECT_NEAR(m.at("size").get<double>(), s, 1e-15 * s);
   EXPECT_EQ(m.at("size_given"), "10%");
   // Default spacing (doc/cli.md): half the input's mean spacing (6 neighbours), at most s / 2.
   EXPECT_EQ(m.at("spacing").get<double>(), std::min(pmorph::estimate_mean_spacing(input_) / 2, s / 2));
-  const pmorph::Oriented_point_cloud result = read_with_normals(path);
-  expect_report_matches(j, "dilate", path, result);
   double max_error = 0;
   for (const Vector3& p : result.points) max_error = std::max(max_error, std::abs(p.norm() - (1 + s)));
   EXPECT_LT(max_error, 1e-3);
@@ -236,12 +252,12 @@ TEST_F(Cli_morphology, SizeRampMatchesTheEnvelopeOfGrowingBalls) {
   for (const std::string command : {"dilate", "erode"}) {
     const bool dilation = command == "dilate";
     const std::string path = file(command + "_ramp.ply");
-    const nlohmann::json j = run_json("--threads 2 " + command + " " + in() + " -o '" + path +
-                                      "' --se sphere --size 0.1 --size-ramp x:0.3 --spacing 0.07");
-    ASSERT_TRUE(j.contains("morphology")) << command;
-    const pmorph::Oriented_point_cloud result = read_with_normals(path);
-    ASSERT_GT(result.size(), 100u) << command;
-    expect_report_matches(j, command, path, result);
+    nlohmann::json j;
+    const pmorph::Oriented_point_cloud result = run_morphology(
+        command,
+        "--threads 2 " + command + " " + in() + " -o '" + path + "' --se sphere --size 0.1 --size-ramp x:0.3 --spacing 0.07",
+        path, j);
+    if (result.empty()) continue;
     const nlohmann::json& ramp = j.at("morphology").at("size_ramp");
     EXPECT_EQ(ramp.at("axis"), "x");
     EXPECT_EQ(ramp.at("from_coordinate").get<double>(), lo);

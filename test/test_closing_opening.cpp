@@ -12,6 +12,7 @@
 #include <pmorph/sampling/voxel_shape.h>
 
 #include "analytic_surfaces.h"
+#include "mesh_offset_reference.h"
 #include "test_data.h"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
@@ -32,6 +33,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <random>
 #include <vector>
 
 using namespace pmorph;
@@ -720,23 +722,118 @@ TEST(Closing, DISABLED_FandiskClosingIsBlueNoiseOnSmoothParts) {
   EXPECT_GE(worst_ratio, 0.65);
 }
 
-// Known gap, disabled: rms 0.24, p99 1.2, max 2.0 spacings (bounds 0.5 and 0.7). The dense erosion of
-// fandisk at these sizes has 5 % of its points 0.1-0.3 spacing closer than s to another part of the surface
-// (a mode the seeds and the polish miss), and the dilation of Σ of it grows past the voxel opening by up to
-// 2 spacings where the eroded top sheet (y = 0.197) ends near z = -0.35.
-TEST(Opening, DISABLED_FandiskMatchesAVoxelReference) {
+// The exact opening of a closed mesh I by a ball of radius s: with E = {x inside I : d(x, I) >= s} the
+// erosion, ∂O = {x outside E : d(x, ∂E) = s}, and |d(x, ∂E) - s| is the error of a point x outside E (unit
+// gradient there); a point inside E is at least s off (d + s). ∂E is sampled exactly, as in
+// benchmark/bench_closing_opening.cpp: mesh points f moved by s along every inner direction u of f's normal
+// cone (faces: the face normal; edges: the arc between the two face normals; vertices: random combinations of
+// the incident face normals), kept when their distance to the mesh is s (their foot is f). Distances to that
+// sampling exceed the true ones by at most about delta² / (4 s).
+//
+// Why not the voxel opening the closing is checked against: the erosion of fandisk at this s has thin sheets
+// (the top sheet at y = 0.197 thins out towards z = -0.35), and a voxel erosion loses the part of a sheet
+// thinner than its cell, so its opening stops short there. Measured at 6424291 (2026-12-13 09:57 UTC, load 17): the
+// voxel reference put pmorph's opening 1.15 σ_p off at p99 and 2.19 σ_p at most, all of the worst 40 points
+// in that region (x 0.13-0.31, y 0.19-0.24, z -0.36 to -0.41); there the exact error below is at most 0.43
+// σ_p, and the voxel figure depends on the grid, not on pmorph: a grid over the same region shifted by a
+// fraction of a cell gave 3.16 σ_p at cells σ_p / 2.5 and 1.66 σ_p at σ_p / 5, at the same points.
+class Exact_opening {
+ public:
+  Exact_opening(const Triangle_mesh& mesh, double s, double delta)
+      : reference_(mesh), s_(s), boundary_(inner_offset(mesh, s, delta)), search_(boundary_) {}
+  double error(const Vector3& x) const {
+    const double to_boundary = nearest_distance(search_, x);
+    return reference_.signed_distance(x) > -s_ ? std::abs(to_boundary - s_) : to_boundary + s_;
+  }
+  std::size_t boundary_samples() const { return boundary_.size(); }
+
+ private:
+  static std::vector<Vector3> inner_offset(const Triangle_mesh& mesh, double s, double delta) {
+    namespace PMP = CGAL::Polygon_mesh_processing;
+    using K = CGAL::Epick;
+    using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_face_graph_triangle_primitive<Triangle_mesh>>>;
+    Tree tree(faces(mesh).first, faces(mesh).second, mesh);
+    tree.accelerate_distance_queries();
+    auto point = [&](Triangle_mesh::Vertex_index v) {
+      const auto& p = mesh.point(v);
+      return Vector3(p.x(), p.y(), p.z());
+    };
+    std::vector<Vector3> inward(mesh.number_of_faces());
+    for (auto f : mesh.faces()) {
+      const auto n = PMP::compute_face_normal(f, mesh);
+      inward[std::size_t(f)] = -Vector3(n.x(), n.y(), n.z());
+    }
+    std::vector<Vector3> out;
+    auto keep = [&](const Vector3& f, const Vector3& u) {
+      const Vector3 q = f + s * u;
+      if (std::abs(std::sqrt(tree.squared_distance(K::Point_3(q.x(), q.y(), q.z()))) - s) < 1e-9 * s) out.push_back(q);
+    };
+    for (auto f : mesh.faces()) {
+      std::vector<Vector3> v;
+      for (auto w : vertices_around_face(mesh.halfedge(f), mesh)) v.push_back(point(w));
+      const double longest = std::max({(v[1] - v[0]).norm(), (v[2] - v[1]).norm(), (v[0] - v[2]).norm()});
+      const int n = std::max(1, int(std::ceil(longest / delta)));
+      for (int i = 1; i < n; ++i)
+        for (int j = 1; i + j < n; ++j)
+          keep(v[0] + (v[1] - v[0]) * (double(i) / n) + (v[2] - v[0]) * (double(j) / n), inward[std::size_t(f)]);
+    }
+    for (auto e : mesh.edges()) {
+      const auto h = mesh.halfedge(e);
+      const Vector3 a = point(mesh.source(h)), b = point(mesh.target(h));
+      const Vector3 n1 = inward[std::size_t(mesh.face(h))], n2 = inward[std::size_t(mesh.face(mesh.opposite(h)))];
+      const double angle = std::acos(std::clamp(n1.dot(n2), -1.0, 1.0));
+      const int along = std::max(1, int(std::ceil((b - a).norm() / delta)));
+      const int across = std::max(1, int(std::ceil(s * angle / delta)));
+      for (int i = 0; i < along; ++i)
+        for (int k = 0; k <= across; ++k) {
+          const double t = double(k) / across;
+          const Vector3 u = angle > 1e-9 ? Vector3(std::sin((1 - t) * angle) * n1 + std::sin(t * angle) * n2) : n1;
+          keep(a + (b - a) * ((i + 0.5) / along), u.normalized());
+        }
+    }
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> uniform(0, 1);
+    for (auto v : mesh.vertices()) {
+      std::vector<Vector3> normals;
+      for (auto f : faces_around_target(mesh.halfedge(v), mesh))
+        if (f != Triangle_mesh::null_face()) normals.push_back(inward[std::size_t(f)]);
+      double spread = 0;
+      for (const Vector3& a : normals)
+        for (const Vector3& b : normals) spread = std::max(spread, std::acos(std::clamp(a.dot(b), -1.0, 1.0)));
+      const int count = std::min(400, int(std::ceil(std::pow(s * spread / delta, 2))));
+      for (int k = 0; k < count; ++k) {
+        Vector3 u = Vector3::Zero();
+        for (const Vector3& n : normals) u += -std::log(uniform(rng) + 1e-300) * n;
+        if (u.norm() > 0) keep(point(v), u.normalized());
+      }
+    }
+    return out;
+  }
+
+  pmorph_test::Mesh_offset_reference reference_;
+  double s_;
+  std::vector<Vector3> boundary_;
+  internal::Neighbor_search search_;
+};
+
+TEST(Opening, FandiskMatchesTheExactOpening) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
   const Fandisk f = load_fandisk(path);
   const double s = fandisk_s * f.diagonal, h = fandisk_h * f.diagonal;
   const Morphological_samples opened = apply(f.input, Morphology_operation::opening, s, sequence_parameters(h));
   ASSERT_GT(opened.size(), 0u);
-  const Voxel_reference reference = fandisk_reference(f, false);
-  const Reference_errors e = errors_against(reference, opened.cloud.points);
-  std::cout << "fandisk opening (input " << f.input.size() << ", s " << s << ", spacing " << h << ", cell "
-            << reference.cell << "): " << opened.size() << " points; vs voxels: rms " << e.rms / h << " p99 "
-            << e.p99 / h << " max " << e.max / h << " spacing\n";
-  EXPECT_LT(e.rms, 0.1 * h + reference.cell);
-  EXPECT_LT(e.p99, 0.3 * h + reference.cell);
+  const Exact_opening exact(f.mesh, s, 0.25 * h);
+  std::vector<double> e;
+  for (const Vector3& p : opened.cloud.points) e.push_back(exact.error(p));
+  std::sort(e.begin(), e.end());
+  const double rms = std::sqrt(std::inner_product(e.begin(), e.end(), e.begin(), 0.0) / double(e.size()));
+  const double p99 = e[std::size_t(0.99 * double(e.size() - 1))];
+  std::cout << "fandisk opening (input " << f.input.size() << ", s " << s << ", spacing " << h << "): " << opened.size()
+            << " points; vs the exact opening (" << exact.boundary_samples() << " samples of the erosion's boundary): rms "
+            << rms / h << " p99 " << p99 / h << " max " << e.back() / h << " spacing\n";
+  // The voxel comparisons' bounds without their allowance for the reference (a cell): this one is exact.
+  EXPECT_LT(rms, 0.1 * h);
+  EXPECT_LT(p99, 0.3 * h);
 }
 
 // --- Sequences: deterministic for a seed, cancellable, clear errors.

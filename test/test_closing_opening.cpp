@@ -667,16 +667,17 @@ TEST(Closing, FandiskCreaseSamplesLieOnKeptEdges) {
   EXPECT_LE(worst_feature, 0.5 * h);
 }
 
-// Known gap, disabled: relative radius 0.454 (goal 0.65), mean nearest-neighbour ratio 0.783 over 3925
-// samples, 196 below 0.65 (2026-12-13). Two causes, neither the Π_1D* samples (no worst pair has one):
-// - the worst pair is 0.65 spacing apart, normals 39° apart, centres 0.80 s apart (6D distance 1.03), 2.1
-//   spacings from a right-angled mesh edge: the closing bends there with a radius of about one spacing, so the
-//   centres c = x + s n move five times faster than x and Eq. 17-18's 6D radius lets samples come that
-//   close in space (morpho-adaptive density, in a strip narrower than the 2-spacing density ball);
-// - the next ones (0.54-0.60) are flat pairs at the Poisson radius itself (0.97-1.0 spacing, 6D distance
-//   1.00-1.05) whose 2-spacing ball holds only 4-5 same-side samples (median 7): Σ's blue noise has holes
-//   that the per-sample density estimate, from so few samples, turns into low ratios. Counting within 3 or
-//   4 spacings (outside 20° edges) gives min 0.589 / 0.637, mean 0.790 / 0.789: still short of 0.65.
+// Known gap, disabled: relative radius 0.584 (goal 0.65), mean nearest-neighbour ratio 0.806 over 3978
+// samples, 97 below 0.65 (2026-12-13 10:24 UTC, load 12, with Σ's relaxation rounds; before them 0.454 /
+// 0.783, 3925 samples, 196 below). What is left is density, not close pairs: the worst 30 (a run with two
+// rounds) are flat pairs at the Poisson radius (0.97-1.07 spacing apart, 6D distance 1.00-1.10, no Π_1D*
+// sample, 0.5-9.5 spacings from a 10° mesh edge) whose 2-spacing ball holds 4-6 samples of their side.
+// The ratio is about (distance / spacing) · sqrt(0.069 · count), so with the hard 6D radius (0.97 spacing
+// on flat parts) a sample needs 7 neighbours-and-itself in that ball; Σ's output has median 7, p10 6 there, from 25 dense
+// candidates (median; p10 23, no holes in Π_2D): a maximal Poisson-disk set over candidates 0.5 spacing apart
+// is that sparse, and moving samples (the relaxation) evens the gaps but does not add samples. Denser
+// candidates help a little: dense_oversampling 3 (the library default) gives 0.628 / 0.818 (25 below 0.65)
+// at 2.5x the run time, and Σ then finds 1 crease sample in the erosion instead of 11.
 TEST(Closing, DISABLED_FandiskClosingIsBlueNoiseOnSmoothParts) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
   const Fandisk_closing c = close_fandisk(path);

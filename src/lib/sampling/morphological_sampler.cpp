@@ -61,6 +61,10 @@ constexpr std::size_t importance_neighbors = 8;
 // plenty, and a denser input only costs time (elimination work grows with the square of the density).
 // Denser parts of the input are thinned at random (seeded) to that density; sparser ones are kept whole.
 constexpr double candidate_density = 10.0;
+// Relaxation of Π_2D* after the elimination: rounds of moves, a move only when it gains this factor on the
+// squared distance to the nearest other sample.
+constexpr int relax_rounds = 4;
+constexpr double relax_gain = 1.02;
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -462,13 +466,19 @@ class Blue_noise_2d {
   bool run(bool parallel, const Progress_callback& callback) {
     std::array<std::vector<std::uint32_t>, 8> phases;
     for (std::size_t b = 0; b < g_.block_cells.size(); ++b) phases[g_.block_phase[b]].push_back(std::uint32_t(b));
-    for (int pass = 0; pass < 2; ++pass)  // elimination takes most of the time, the fill pass little
+    // Elimination, fill, then relaxation rounds each followed by a fill; elimination takes most of the time.
+    constexpr int passes = 2 + 2 * relax_rounds;
+    for (int pass = 0; pass < passes; ++pass)
       for (int ph = 0; ph < 8; ++ph) {
-        const double begin = pass == 0 ? 0.9 * ph / 8 : 0.9 + 0.1 * ph / 8;
-        const double end = begin + (pass == 0 ? 0.9 : 0.1) / 8;
+        const double begin = pass == 0 ? 0.8 * ph / 8 : 0.8 + 0.2 * (pass - 1 + double(ph) / 8) / (passes - 1);
+        const double end = begin + (pass == 0 ? 0.8 : 0.2 / (passes - 1)) / 8;
         const std::vector<std::uint32_t>& blocks = phases[ph];
         bool ok = run_loop(parallel, blocks.size(), [&](std::size_t b, std::size_t e) {
-          for (std::size_t k = b; k < e; ++k) pass == 0 ? eliminate(blocks[k]) : fill(blocks[k]);
+          for (std::size_t k = b; k < e; ++k) {
+            if (pass == 0) eliminate(blocks[k]);
+            else if (pass % 2 == 1) fill(blocks[k]);
+            else relax(blocks[k]);
+          }
         }, stage(callback, begin, end), 1);
         if (!ok) return false;
       }
@@ -494,6 +504,22 @@ class Blue_noise_2d {
       for (std::uint32_t k : kept_in_cell_[nc])
         if (!f(squared_distance_6d(p, cc, P_[k], C_[k]))) return;
     }
+  }
+
+  // Smallest d6² from slot k's position to the fixed and kept samples near it other than slot `skip`
+  // (capped at 4: farther ones are not looked at); stops early once at or below `floor`.
+  double nearest_kept(std::size_t k, std::size_t skip, double floor) const {
+    double best = 4.0;
+    const std::uint32_t c = cell_of_slot_[k];
+    for (std::int32_t nc : g_.cell_neighbors[c]) {
+      if (nc < 0) continue;
+      for (std::uint32_t fi : fixed_in_cell_[nc])
+        best = std::min(best, squared_distance_6d(P_[k], C_[k], fixed_P_[fi], fixed_C_[fi]));
+      for (std::uint32_t j : kept_in_cell_[nc])
+        if (j != skip) best = std::min(best, squared_distance_6d(P_[k], C_[k], P_[j], C_[j]));
+      if (best <= floor) return best;
+    }
+    return best;
   }
 
   bool conflicts_with_kept(std::size_t k) const {
@@ -585,6 +611,37 @@ class Blue_noise_2d {
         status_[k] = selected;
         kept_in_cell_[cell_of_slot_[k]].push_back(std::uint32_t(k));
       }
+  }
+
+  // A discrete farthest-point optimisation (Schlömer et al. 2011) over the candidates: each kept sample of
+  // the block moves to the candidate within 6D distance 1 of it (same block, so only this block's cells
+  // change) that lies farthest from all other kept and fixed samples, if that is farther than where it is.
+  // A maximal Poisson-disk set has holes up to its radius wide next to pairs at the radius itself; moving
+  // samples into them evens the spacing (every move keeps the set's minimum distance >= 1), and the fill
+  // pass after it re-admits candidates in the holes the moves leave.
+  void relax(std::uint32_t block) {
+    for (std::uint32_t c : g_.block_cells[block]) {
+      const std::vector<std::uint32_t> members = kept_in_cell_[c];  // copy: moves edit the lists
+      for (std::uint32_t k : members) {
+        const double here = nearest_kept(k, k, 0.0);
+        double best = here;
+        std::size_t target = k;
+        for (std::int32_t nc : g_.cell_neighbors[c]) {
+          if (nc < 0 || g_.cell_block[nc] != block) continue;
+          for (std::size_t j = g_.cell_begin[nc]; j < g_.cell_begin[nc + 1]; ++j) {
+            if (status_[j] != eliminated || squared_distance_6d(P_[k], C_[k], P_[j], C_[j]) >= 1.0) continue;
+            const double there = nearest_kept(j, k, best);
+            if (there > best) best = there, target = j;
+          }
+        }
+        if (target == k || best < here * relax_gain) continue;
+        status_[k] = eliminated;
+        status_[target] = selected;
+        std::vector<std::uint32_t>& from = kept_in_cell_[c];
+        from.erase(std::find(from.begin(), from.end(), k));
+        kept_in_cell_[cell_of_slot_[target]].push_back(std::uint32_t(target));
+      }
+    }
   }
 
   void fill(std::uint32_t block) {

@@ -54,28 +54,33 @@ TEST(TldiCollision, SpheresOnTheViewAxisCollideExactlyBelowTheCompressedThicknes
   const pmorph::Tldi ta = pmorph::build_tldi(a0, camera(res)), tb = pmorph::build_tldi(b0, camera(res));
   ASSERT_EQ(ta.number_of_layers(c, c), 2u);
   ASSERT_EQ(tb.number_of_layers(c, c), 2u);
-  for (double rho : {1.0, 0.05}) {
-    for (double fraction : {-2.0, 0.0, 0.5, 2.0, 6.0}) {
-      // The tolerance is rho times the sum of the two facing layers' half thicknesses, read off the TLDIs.
-      const double tolerance = rho * (ta.layer(c, c, 1).half_thickness + tb.layer(c, c, 0).half_thickness);
-      // Precision: the poles' sag over the lateral reach of the splats that cover the central pixel.
-      const double reach = std::max(a0.radii[0], 0.5 / (res / 2.0 / 3.0));
-      const double precision = 2 * reach * reach / (2 * R) + 1e-5;
-      ASSERT_LT(2 * precision, 0.5 * tolerance);
-      const double gap = fraction * tolerance;
-      pmorph::Splat_cloud a = a0, b = b0;
-      a.transform[11] = gap / 2;
-      b.transform[11] = -gap / 2;
-      pmorph::Collision_options options;
-      options.compression_factor = rho;
-      const pmorph::Collision_result result = pmorph::collide(a, b, camera(res), options);
-      EXPECT_EQ(result.collides, gap < tolerance) << "rho " << rho << " gap " << gap << " tolerance " << tolerance;
-      ASSERT_TRUE(result.distance.has_value());
-      if (!result.collides) {
-        EXPECT_NEAR(*result.distance, gap - tolerance, precision) << "rho " << rho << " gap " << gap;
-      } else {
-        EXPECT_EQ(*result.distance, 0.0);
-        EXPECT_FALSE(result.colliding_pixels.empty());
+  // With stack_surfaces the answer is the same: the facing layers at the poles are not stacked.
+  for (const bool stack : {false, true}) {
+    for (double rho : {1.0, 0.05}) {
+      for (double fraction : {-2.0, 0.0, 0.5, 2.0, 6.0}) {
+        // The tolerance is rho times the sum of the two facing layers' half thicknesses, read off the TLDIs.
+        const double tolerance = rho * (ta.layer(c, c, 1).half_thickness + tb.layer(c, c, 0).half_thickness);
+        // Precision: the poles' sag over the lateral reach of the splats that cover the central pixel.
+        const double reach = std::max(a0.radii[0], 0.5 / (res / 2.0 / 3.0));
+        const double precision = 2 * reach * reach / (2 * R) + 1e-5;
+        ASSERT_LT(2 * precision, 0.5 * tolerance);
+        const double gap = fraction * tolerance;
+        pmorph::Splat_cloud a = a0, b = b0;
+        a.transform[11] = gap / 2;
+        b.transform[11] = -gap / 2;
+        pmorph::Collision_options options;
+        options.compression_factor = rho;
+        options.stack_surfaces = stack;
+        const pmorph::Collision_result result = pmorph::collide(a, b, camera(res), options);
+        EXPECT_EQ(result.collides, gap < tolerance)
+            << "rho " << rho << " gap " << gap << " tolerance " << tolerance << " stack " << stack;
+        ASSERT_TRUE(result.distance.has_value());
+        if (!result.collides) {
+          EXPECT_NEAR(*result.distance, gap - tolerance, precision) << "rho " << rho << " gap " << gap;
+        } else {
+          EXPECT_EQ(*result.distance, 0.0);
+          EXPECT_FALSE(result.colliding_pixels.empty());
+        }
       }
     }
   }
@@ -371,7 +376,7 @@ TEST(TldiCollision, RandomPosesOfSampledMeshesAgreeWithExactMeshIntersection) {
   const CGAL::Side_of_triangle_mesh<Mesh, Kernel> inside_a(mesh_a);
   std::uniform_real_distribution<double> angle(0, 2 * 3.14159265358979323846), distance(0.0, 2.6);
   int poses = 300, positives = 0;
-  int false_negatives[2] = {0, 0}, false_positives[2] = {0, 0};  // surfaces only (the paper), solid
+  int false_negatives[3] = {0, 0, 0}, false_positives[3] = {0, 0, 0};  // surfaces (the paper), solid, stack surfaces
   for (int pose = 0; pose < poses; ++pose) {
     const double ty = angle(random), tz = angle(random), dx = distance(random);
     // B rotated about y then z, then moved along +x (the paper's protocol).
@@ -390,22 +395,27 @@ TEST(TldiCollision, RandomPosesOfSampledMeshesAgreeWithExactMeshIntersection) {
     const bool truth = PMP::do_intersect(mesh_a, mesh_b_posed) ||
                        inside_a(mesh_b_posed.point(*mesh_b_posed.vertices().begin())) == CGAL::ON_BOUNDED_SIDE ||
                        inside_b(mesh_a.point(*mesh_a.vertices().begin())) == CGAL::ON_BOUNDED_SIDE;
-    for (int solid = 0; solid < 2; ++solid) {
+    bool answers[3];
+    for (int mode = 0; mode < 3; ++mode) {
       pmorph::Collision_options options;
       options.all_colliding_pixels = false;
-      options.solid = solid;
-      const bool tldi = pmorph::collide(a, b, camera(256), options).collides;
-      false_negatives[solid] += truth && !tldi;
-      false_positives[solid] += tldi && !truth;
+      options.solid = mode == 1;
+      options.stack_surfaces = mode == 2;
+      answers[mode] = pmorph::collide(a, b, camera(256), options).collides;
+      false_negatives[mode] += truth && !answers[mode];
+      false_positives[mode] += answers[mode] && !truth;
     }
+    // The stack surfaces add estimates to the layer centres: every collision of the paper's test is kept.
+    EXPECT_TRUE(answers[2] || !answers[0]) << "pose " << pose;
     positives += truth;
   }
-  double error[2];
-  for (int solid = 0; solid < 2; ++solid) {
-    error[solid] = double(false_negatives[solid] + false_positives[solid]) / poses;
-    std::cout << "[ mesh poses ] " << (solid ? "solid:   " : "surfaces:") << poses << " poses, " << positives
-              << " colliding, " << false_negatives[solid] << " false negatives, " << false_positives[solid]
-              << " false positives (error rate " << 100 * error[solid] << " %)\n";
+  double error[3];
+  const char* names[3] = {"surfaces:", "solid:   ", "stacks:  "};
+  for (int mode = 0; mode < 3; ++mode) {
+    error[mode] = double(false_negatives[mode] + false_positives[mode]) / poses;
+    std::cout << "[ mesh poses ] " << names[mode] << poses << " poses, " << positives << " colliding, "
+              << false_negatives[mode] << " false negatives, " << false_positives[mode] << " false positives (error rate "
+              << 100 * error[mode] << " %)\n";
   }
   EXPECT_GT(positives, 30);
   EXPECT_LT(positives, poses - 30);

@@ -21,6 +21,8 @@ PMORPH_ADD_NAMED_PARAMETER(early_rejection_t, early_rejection)
 PMORPH_ADD_NAMED_PARAMETER(all_colliding_pixels_t, all_colliding_pixels)
 /// Treat the clouds as closed surfaces bounding solids (default false; see Collision_options::solid).
 PMORPH_ADD_NAMED_PARAMETER(solid_t, solid)
+/// Also test the front and back surfaces of stacked layers (default false; see Collision_options).
+PMORPH_ADD_NAMED_PARAMETER(stack_surfaces_t, stack_surfaces)
 
 namespace pmorph {
 
@@ -32,6 +34,17 @@ struct Collision_options {
   /// layer of one lying between an entry and an exit layer of the other (containment, deep interpenetration
   /// between pixel samples) is a collision too. Needs all layers at the pixels both clouds cover.
   bool solid = false;
+  /// pmorph's addition, off in the paper: which surface estimates of a layer are compressed and tested.
+  /// The paper's test (off) uses only the layer's centre, the mean of its blended near and far depths, and
+  /// names the exact surface of stacks as future work; Sec. 4.2 defines the surface of a layer by one or two
+  /// maximal balls, grown from its entry and from its exit. On: the centres of the layer's front and back
+  /// cylinder groups (its near and far ends less one blended cylinder) are tested too, each compressed by
+  /// the factor about itself (where all of a layer's cylinders overlap they coincide with the centre). A
+  /// grazing ray through a silhouette fold crosses the surface near both ends of the stack, not at its
+  /// centre, which is where the paper's test misses rim contacts: on the benchmark's full grid this removes
+  /// nearly all false negatives at a given factor, but stacks beside the silhouette add false positives
+  /// (benchmark/README.md), hence off by default.
+  bool stack_surfaces = false;
   bool parallel = true;
   /// Optional buffers reused from one call to the next (see Tldi_workspace); not owned.
   Tldi_workspace* workspace = nullptr;
@@ -86,7 +99,8 @@ Collision_result collide_many(const Splat_cloud& large, const std::vector<Splat_
 /// CGAL-style entry: `a` and `b` are point ranges of the same type (Point_set_3 needs no map). Named
 /// parameters, applied to both: point_map; radii as in build_tldi (splat_radius | splat_radius_map |
 /// radius_neighbors = 7 / radius_scale = 0.65, splat_scale = 1); compression_factor (0.05),
-/// early_rejection (true), all_colliding_pixels (true). Radii estimation is not counted in the timings.
+/// early_rejection (true), all_colliding_pixels (true), solid (false), stack_surfaces (false). Radii
+/// estimation is not counted in the timings.
 template <typename ConcurrencyTag = CGAL::Parallel_if_available_tag, typename PointRange,
           typename NP = CGAL::parameters::Default_named_parameters,
           typename = std::enable_if_t<!std::is_same<PointRange, Splat_cloud>::value>>
@@ -99,6 +113,7 @@ Collision_result collide(const PointRange& a, const PointRange& b, const Camera&
   options.early_rejection = choose_parameter(get_parameter(np, internal_np::early_rejection_t{}), true);
   options.all_colliding_pixels = choose_parameter(get_parameter(np, internal_np::all_colliding_pixels_t{}), true);
   options.solid = choose_parameter(get_parameter(np, internal_np::solid_t{}), false);
+  options.stack_surfaces = choose_parameter(get_parameter(np, internal_np::stack_surfaces_t{}), false);
   options.parallel = std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value;
   return collide(internal::make_splat_cloud<ConcurrencyTag>(a, np), internal::make_splat_cloud<ConcurrencyTag>(b, np),
                  camera, options);

@@ -14,8 +14,8 @@ namespace {
 
 struct Collide_command_options {
   std::string a, b, transform_a, transform_b, radius = "auto", png;
-  double rho = 0.05;
-  bool solid = false, no_early_rejection = false;
+  double rho = Collision_options().compression_factor;
+  bool solid = false, no_early_rejection = false, stack_surfaces = false;
   Camera_options camera;
   Input_options in;
 };
@@ -35,6 +35,8 @@ const bool registered = register_command(
        sub.add_option("--png", options->png, "Also render both clouds, colliding pixels in red");
        sub.add_flag("--solid", options->solid, "Closed clouds bound solids: containment counts as collision");
        sub.add_flag("--no-early-rejection", options->no_early_rejection, "Skip the early rejection test");
+       sub.add_flag("--stack-surfaces", options->stack_surfaces,
+                    "Also test the front and back surfaces of stacked layers, not only the layers' centres");
        add_camera_options(sub, options->camera, false, 1024);
        add_input_options(sub, options->in);
        return std::function<int(Context&)>([options](Context& ctx) {
@@ -64,6 +66,7 @@ const bool registered = register_command(
          Collision_options collision;
          collision.compression_factor = options->rho;
          collision.solid = options->solid;
+         collision.stack_surfaces = options->stack_surfaces;
          collision.early_rejection = !options->no_early_rejection;
          const Collision_result result = collide(sa, sb, camera, collision);
 

@@ -38,6 +38,49 @@ double gap(const Interval& a, const Interval& b) {
   return a.far_depth < b.near_depth ? b.near_depth - a.far_depth : a.near_depth - b.far_depth;
 }
 
+/// The surface estimates of one layer, each compressed by rho: the layer's centre (the paper's test) and,
+/// with `stack_surfaces`, the centres of its front and back cylinder groups (Sec. 4.2's maximal balls
+/// from the entry and from the exit; at a stacked layer, e.g. a silhouette fold crossed by a grazing ray,
+/// the surface lies there rather than at the centre). `hull` spans them all and orders the layers.
+struct Surfaces {
+  Interval part[3];
+  int count = 1;
+  Interval hull;
+};
+
+Surfaces surfaces(const Peeled_layer& layer, double rho, bool stack_surfaces) {
+  Surfaces s;
+  s.part[0] = compress(layer, rho);
+  if (stack_surfaces) {
+    const double front = 0.5 * (layer.near_depth + layer.front_far), front_half = 0.5 * (layer.front_far - layer.near_depth);
+    const double back = 0.5 * (layer.back_near + layer.far_depth), back_half = 0.5 * (layer.far_depth - layer.back_near);
+    s.part[1] = Interval{front - rho * front_half, front + rho * front_half};
+    s.part[2] = Interval{back - rho * back_half, back + rho * back_half};
+    s.count = 3;
+  }
+  s.hull = s.part[0];
+  for (int k = 1; k < s.count; ++k) {
+    s.hull.near_depth = std::min(s.hull.near_depth, s.part[k].near_depth);
+    s.hull.far_depth = std::max(s.hull.far_depth, s.part[k].far_depth);
+  }
+  return s;
+}
+
+bool overlap(const Surfaces& a, const Surfaces& b) {
+  for (int x = 0; x < a.count; ++x)
+    for (int y = 0; y < b.count; ++y)
+      if (overlap(a.part[x], b.part[y])) return true;
+  return false;
+}
+
+/// Smallest gap between the estimates of two layers that do not overlap.
+double gap(const Surfaces& a, const Surfaces& b) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int x = 0; x < a.count; ++x)
+    for (int y = 0; y < b.count; ++y) best = std::min(best, gap(a.part[x], b.part[y]));
+  return best;
+}
+
 /// pmorph's addition for closed clouds (`solid`): some layer of `inner` lies strictly inside a span
 /// [entry, exit] of `outer` (its layers paired front to back). Only used when `outer` has an even number of
 /// layers at the pixel, i.e. the ray provably enters and leaves it; grazing rays give no answer.
@@ -132,11 +175,11 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
 
   // Two sorted, internally disjoint interval lists: advance the one ending first; adjacent pairs in depth
   // order are all compared, so the smallest gap is found too.
-  auto merge = [&](double rho, auto&& next_a, auto&& next_b, bool& hit, std::uint64_t& hit_labels, double& best) {
+  auto merge = [&](double rho, bool stack_surfaces, auto&& next_a, auto&& next_b, bool& hit, std::uint64_t& hit_labels, double& best) {
     Peeled_layer la, lb;
     bool has_a = next_a(la), has_b = next_b(lb);
     while (has_a && has_b) {
-      const Interval ia = compress(la, rho), ib = compress(lb, rho);
+      const Surfaces ia = surfaces(la, rho, stack_surfaces), ib = surfaces(lb, rho, stack_surfaces);
       if (overlap(ia, ib)) {
         hit = true;
         if (!labelled) return;
@@ -144,7 +187,7 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
       } else {
         best = std::min(best, gap(ia, ib));
       }
-      if (ia.far_depth <= ib.far_depth)
+      if (ia.hull.far_depth <= ib.hull.far_depth)
         has_a = next_a(la);
       else
         has_b = next_b(lb);
@@ -163,6 +206,7 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
                            Tile_result& tr) {
     const double rho = variants[v].compression_factor;
     const bool solid = variants[v].solid;
+    const bool stack_surfaces = variants[v].stack_surfaces;
     ++tr.shared;
     double best = std::numeric_limits<double>::infinity();
     bool hit = false;
@@ -177,18 +221,20 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
       const std::vector<Peeled_layer>& layers_b = s.layers_b;
       na = layers_a.size();
       nb = layers_b.size();
-      const Interval ia = compress(layers_a.front(), rho), ib = compress(layers_b.front(), rho);
-      const Interval ia_back = compress(layers_a.back(), rho), ib_back = compress(layers_b.back(), rho);
+      const Surfaces ia = surfaces(layers_a.front(), rho, stack_surfaces);
+      const Surfaces ib = surfaces(layers_b.front(), rho, stack_surfaces);
+      const Surfaces ia_back = surfaces(layers_a.back(), rho, stack_surfaces);
+      const Surfaces ib_back = surfaces(layers_b.back(), rho, stack_surfaces);
       if (solid && !labelled && (inside(layers_b, layers_a, rho) || inside(layers_a, layers_b, rho))) {
         hit = decided = true;
       } else if (options.early_rejection) {
         if (!labelled && (overlap(ia, ib_back) || overlap(ib, ia_back))) {
           hit = decided = true;
-        } else if (ia.near_depth > ib_back.far_depth) {  // all of A behind all of B here
-          best = ia.near_depth - ib_back.far_depth;
+        } else if (ia.hull.near_depth > ib_back.hull.far_depth) {  // all of A behind all of B here
+          best = gap(ia, ib_back);
           decided = true;
-        } else if (ib.near_depth > ia_back.far_depth) {
-          best = ib.near_depth - ia_back.far_depth;
+        } else if (ib.hull.near_depth > ia_back.hull.far_depth) {
+          best = gap(ib, ia_back);
           decided = true;
         }
       }
@@ -196,7 +242,7 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
       if (!decided) {
         std::size_t ka = 0, kb = 0;
         merge(
-            rho, [&](Peeled_layer& l) { return ka < layers_a.size() ? (l = layers_a[ka++], true) : false; },
+            rho, stack_surfaces, [&](Peeled_layer& l) { return ka < layers_a.size() ? (l = layers_a[ka++], true) : false; },
             [&](Peeled_layer& l) { return kb < layers_b.size() ? (l = layers_b[kb++], true) : false; }, hit,
             hit_labels, best);
       }
@@ -205,7 +251,7 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
       // A it lies between, and the pixel stops at its first overlap.
       Layer_peeler pa(ta.begin(i, j), ta.end(i, j)), pb(tb.begin(i, j), tb.end(i, j), labels);
       merge(
-          rho, [&](Peeled_layer& l) { return pa.next(l) ? (++na, true) : false; },
+          rho, stack_surfaces, [&](Peeled_layer& l) { return pa.next(l) ? (++na, true) : false; },
           [&](Peeled_layer& l) { return pb.next(l) ? (++nb, true) : false; }, hit, hit_labels, best);
     }
     na = std::min<std::size_t>(na, UINT16_MAX);
@@ -289,7 +335,7 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
 
 Collision_result collide(const Splat_cloud& a, const Splat_cloud& b, const Camera& camera,
                          const Collision_options& options) {
-  return collide_parts(&a, nullptr, {&b}, false, camera, options, {{options.compression_factor, options.solid}}).front();
+  return collide_parts(&a, nullptr, {&b}, false, camera, options, {{options.compression_factor, options.solid, options.stack_surfaces}}).front();
 }
 
 std::vector<Collision_result> collide_for_each_compression(const Splat_cloud& a, const Splat_cloud& b,
@@ -297,7 +343,7 @@ std::vector<Collision_result> collide_for_each_compression(const Splat_cloud& a,
                                                            const Collision_options& options) {
   std::vector<Compression_variant> variants;
   variants.reserve(factors.size());
-  for (double rho : factors) variants.push_back({rho, options.solid});
+  for (double rho : factors) variants.push_back({rho, options.solid, options.stack_surfaces});
   return collide_parts(&a, nullptr, {&b}, false, camera, options, variants);
 }
 
@@ -306,7 +352,7 @@ Collision_result collide_many(const Splat_cloud& large, const std::vector<Splat_
   std::vector<const Splat_cloud*> parts;
   parts.reserve(small.size());
   for (const Splat_cloud& cloud : small) parts.push_back(&cloud);
-  return collide_parts(&large, nullptr, parts, true, camera, options, {{options.compression_factor, options.solid}})
+  return collide_parts(&large, nullptr, parts, true, camera, options, {{options.compression_factor, options.solid, options.stack_surfaces}})
       .front();
 }
 

@@ -1,4 +1,4 @@
-// pmorph (compiled part): several (compression factor, solid) variants of one collision query from a single
+// pmorph (compiled part): several (compression factor, solid, stack surfaces) variants of one collision query from a single
 // rasterization: what the benchmark's rho sweep of both tests needs.
 #ifndef PMORPH_SRC_COLLISION_COLLIDE_VARIANTS_H
 #define PMORPH_SRC_COLLISION_COLLIDE_VARIANTS_H
@@ -14,10 +14,11 @@ namespace pmorph::internal {
 struct Compression_variant {
   double compression_factor;
   bool solid;
+  bool stack_surfaces;
 };
 
-/// One result per variant from one rasterization and one sweep (options.compression_factor and
-/// options.solid are ignored); each carries the shared build time and the sweep's query time.
+/// One result per variant from one rasterization and one sweep (options.compression_factor, options.solid
+/// and options.stack_surfaces are ignored); each carries the shared build time and the sweep's query time.
 std::vector<Collision_result> collide_for_each_variant(const Splat_cloud& a, const Splat_cloud& b, const Camera& camera,
                                                        const std::vector<Compression_variant>& variants,
                                                        const Collision_options& options);

@@ -576,9 +576,11 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
     throw Parameter_error("distances/steps: must be positive");
   const std::vector<double>& rhos = options.compression_factors;
   if (rhos.empty()) throw Parameter_error("compression factors: at least one is needed");
+  // The main rho is the library's default (Collision_options), when it is among the factors.
+  const double default_rho = Collision_options().compression_factor;
   const std::size_t main_rho =
-      std::size_t(std::find(rhos.begin(), rhos.end(), 0.05) - rhos.begin()) < rhos.size()
-          ? std::size_t(std::find(rhos.begin(), rhos.end(), 0.05) - rhos.begin())
+      std::size_t(std::find(rhos.begin(), rhos.end(), default_rho) - rhos.begin()) < rhos.size()
+          ? std::size_t(std::find(rhos.begin(), rhos.end(), default_rho) - rhos.begin())
           : 0;
   const Camera camera = benchmark_camera(options.resolution);
   const std::vector<Pose> all_poses = poses(options.distances, options.steps);
@@ -621,19 +623,20 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
   struct Model_summary {
     std::size_t cases = 0, timed = 0, collisions = 0;
     Miss_summary misses;
-    std::vector<std::size_t> fn, fp, solid_fn, solid_fp;
+    std::vector<std::size_t> fn, fp, solid_fn, solid_fp, stack_fn, stack_fp;
     std::size_t kd_fn = 0, kd_fp = 0;
-    double tldi_ms = 0, kd_ms = 0, build_ms = 0, max_error = 0, max_solid_error = 0;
+    double tldi_ms = 0, kd_ms = 0, build_ms = 0, max_error = 0, max_solid_error = 0, max_stack_error = 0;
     std::size_t layers_max = 0;
     double layers_mean = 0;
-    std::vector<double> distance, error, solid_error, frame_ms, kd_frame_ms;  // per distance (Fig. 8, 10)
+    std::vector<double> distance, error, solid_error, stack_error, frame_ms, kd_frame_ms;  // per distance (Fig. 8, 10)
   };
   std::vector<Model_summary> summaries;
   Tldi_workspace workspace;
   collision.workspace = &workspace;
   std::vector<internal::Compression_variant> variants;
-  for (int solid = 0; solid < 2; ++solid)
-    for (double rho : rhos) variants.push_back({rho, solid == 1});
+  // Per rho: the paper's test (layer centres, the default), the solid mode, the stack surfaces option.
+  for (int set = 0; set < 3; ++set)
+    for (double rho : rhos) variants.push_back({rho, set == 1, set == 2});
   const bool accuracy = wants(options, "accuracy");
   for (const auto& model : models) {
     if (!accuracy) break;
@@ -642,6 +645,8 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
     s.fp.assign(rhos.size(), 0);
     s.solid_fn.assign(rhos.size(), 0);
     s.solid_fp.assign(rhos.size(), 0);
+    s.stack_fn.assign(rhos.size(), 0);
+    s.stack_fp.assign(rhos.size(), 0);
     Tldi full;
     s.build_ms = median_build_ms(model->cloud, camera, &full);
     const Layer_statistics ls = layer_statistics(full);
@@ -661,12 +666,15 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
     csv << "distance,cases,collisions";
     for (double rho : rhos) csv << ",fn_rho" << rho << ",fp_rho" << rho;
     for (double rho : rhos) csv << ",solid_fn_rho" << rho << ",solid_fp_rho" << rho;
+    for (double rho : rhos) csv << ",stack_fn_rho" << rho << ",stack_fp_rho" << rho;
     csv << ",error_percent_rho" << rhos[main_rho] << ",solid_error_percent_rho" << rhos[main_rho]
+        << ",stack_error_percent_rho" << rhos[main_rho]
         << ",timed_frames,tldi_ms,kd_tree_ms,kd_fn,kd_fp\n";
     std::vector<std::size_t> wrong;  // cases either test gets wrong at the main rho
     for (int i = 0; i < options.distances; ++i) {
       std::size_t collisions = 0, kd_fn = 0, kd_fp = 0;
       std::vector<std::size_t> fn(rhos.size(), 0), fp(rhos.size(), 0), sfn(rhos.size(), 0), sfp(rhos.size(), 0);
+      std::vector<std::size_t> kfn(rhos.size(), 0), kfp(rhos.size(), 0);
       for (std::size_t c = 0; c < per_distance; ++c) {
         const std::size_t index = i * per_distance + c;
         const bool exact = truth[index];
@@ -676,6 +684,8 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
           fp[r] += !exact && answer[r];
           sfn[r] += exact && !answer[rhos.size() + r];
           sfp[r] += !exact && answer[rhos.size() + r];
+          kfn[r] += exact && !answer[2 * rhos.size() + r];
+          kfp[r] += !exact && answer[2 * rhos.size() + r];
         }
         if (bool(answer[main_rho]) != exact || bool(answer[rhos.size() + main_rho]) != exact) wrong.push_back(index);
         collisions += exact;
@@ -701,17 +711,21 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       progress(0.1 / options.distances);
       const double error = 100.0 * double(fn[main_rho] + fp[main_rho]) / per_distance;
       const double solid_error = 100.0 * double(sfn[main_rho] + sfp[main_rho]) / per_distance;
+      const double stack_error = 100.0 * double(kfn[main_rho] + kfp[main_rho]) / per_distance;
       s.max_error = std::max(s.max_error, error);
       s.max_solid_error = std::max(s.max_solid_error, solid_error);
+      s.max_stack_error = std::max(s.max_stack_error, stack_error);
       s.distance.push_back(3.0 - 0.1 * i);
       s.error.push_back(error);
       s.solid_error.push_back(solid_error);
+      s.stack_error.push_back(stack_error);
       s.frame_ms.push_back(tldi_ms / timed);
       s.kd_frame_ms.push_back(options.baseline ? kd_ms / timed : std::nan(""));
       csv << fixed(3.0 - 0.1 * i, 2) << ',' << per_distance << ',' << collisions;
       for (std::size_t r = 0; r < rhos.size(); ++r) csv << ',' << fn[r] << ',' << fp[r];
       for (std::size_t r = 0; r < rhos.size(); ++r) csv << ',' << sfn[r] << ',' << sfp[r];
-      csv << ',' << error << ',' << solid_error << ',' << timed << ',' << tldi_ms / timed << ',' << kd_ms / timed
+      for (std::size_t r = 0; r < rhos.size(); ++r) csv << ',' << kfn[r] << ',' << kfp[r];
+      csv << ',' << error << ',' << solid_error << ',' << stack_error << ',' << timed << ',' << tldi_ms / timed << ',' << kd_ms / timed
           << ',' << kd_fn << ',' << kd_fp << '\n';
       csv.flush();
       s.cases += per_distance;
@@ -720,6 +734,7 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       for (std::size_t r = 0; r < rhos.size(); ++r) {
         s.fn[r] += fn[r], s.fp[r] += fp[r];
         s.solid_fn[r] += sfn[r], s.solid_fp[r] += sfp[r];
+        s.stack_fn[r] += kfn[r], s.stack_fp[r] += kfp[r];
       }
       s.kd_fn += kd_fn;
       s.kd_fp += kd_fp;
@@ -769,17 +784,21 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
   }
 
   if (accuracy) {
-    out << "### Table 1: false negatives / false positives (% of all cases); surfaces (the paper's test) | solid mode\n\n| rho |";
+    out << "### Table 1: false negatives / false positives (% of all cases); surfaces (the paper's test) | solid mode "
+           "| stack surfaces (layer centres and the front and back surfaces of stacks)\n\n| rho |";
     for (const auto& m : models) out << ' ' << m->name << " FN | " << m->name << " FP |";
     for (const auto& m : models) out << ' ' << m->name << " solid FN | " << m->name << " solid FP |";
+    for (const auto& m : models) out << ' ' << m->name << " stack FN | " << m->name << " stack FP |";
     out << "\n|---|";
-    for (std::size_t k = 0; k < 2 * models.size(); ++k) out << "---|---|";
+    for (std::size_t k = 0; k < 3 * models.size(); ++k) out << "---|---|";
     out << '\n';
     for (std::size_t r = 0; r < rhos.size(); ++r) {
       out << "| " << rhos[r] << " |";
       for (const auto& s : summaries) out << ' ' << percent(s.fn[r], s.cases) << " | " << percent(s.fp[r], s.cases) << " |";
       for (const auto& s : summaries)
         out << ' ' << percent(s.solid_fn[r], s.cases) << " | " << percent(s.solid_fp[r], s.cases) << " |";
+      for (const auto& s : summaries)
+        out << ' ' << percent(s.stack_fn[r], s.cases) << " | " << percent(s.stack_fp[r], s.cases) << " |";
       out << '\n';
     }
     if (options.baseline) {
@@ -792,8 +811,8 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
         << " timed frames per distance, one after the other on all cores; errors over all cases)\n\n"
         << "| model | points | full TLDI build ms | layers mean / max | collision frame ms (both TLDIs + query) "
            "| k-d tree frame ms | k-d / TLDI | error % | max error % over distances | solid error % | solid max error % "
-           "| colliding cases |\n"
-        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+           "| stack error % | stack max error % | colliding cases |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < summaries.size(); ++k) {
       const auto& s = summaries[k];
       const double tldi = s.tldi_ms / double(s.timed), kd = s.kd_ms / double(s.timed);
@@ -802,6 +821,8 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
           << (options.baseline ? fixed(kd, 2) : "-") << " | " << (options.baseline ? fixed(kd / tldi, 2) : "-") << " | "
           << percent(s.fn[main_rho] + s.fp[main_rho], s.cases) << " | " << fixed(s.max_error, 2) << " | "
           << percent(s.solid_fn[main_rho] + s.solid_fp[main_rho], s.cases) << " | " << fixed(s.max_solid_error, 2)
+          << " | " << percent(s.stack_fn[main_rho] + s.stack_fp[main_rho], s.cases) << " | "
+          << fixed(s.max_stack_error, 2)
           << " | " << s.collisions << " / " << s.cases << " |\n";
     }
     if (options.diagnose_misses) {
@@ -907,7 +928,7 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
   auto error_rates = [&](const Splat_cloud& a, const Splat_cloud& b0, const Camera& cam) {
     std::size_t wrong = 0, wrong_solid = 0;
     const std::vector<char> answers =
-        tldi_answers(a, b0, cam, reduced_poses, {{rhos[main_rho], false}, {rhos[main_rho], true}}, {});
+        tldi_answers(a, b0, cam, reduced_poses, {{rhos[main_rho], false, false}, {rhos[main_rho], true, false}}, {});
     for (std::size_t c = 0; c < reduced_poses.size(); ++c) {
       wrong += bool(answers[2 * c]) != bool(truth[c]);
       wrong_solid += bool(answers[2 * c + 1]) != bool(truth[c]);

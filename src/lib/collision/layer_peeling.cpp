@@ -69,15 +69,17 @@ bool Layer_peeler::next(Peeled_layer& layer) {
   for (; stop != end_ && stop->near_depth < stack_end; ++stop)
     if (stop->far_depth >= back->far_depth) back = stop;
 
-  double near_sum = 0, near_weight = 0, far_sum = 0, far_weight = 0;  // blending
+  double near_sum = 0, front_far_sum = 0, near_weight = 0, far_sum = 0, back_near_sum = 0, far_weight = 0;  // blending
   std::uint64_t labels = 0;
   for (const Splat_fragment* f = current_; f != stop; ++f) {
     if (f->near_depth <= first.far_depth) {
       near_sum += double(f->weight) * f->near_depth;
+      front_far_sum += double(f->weight) * f->far_depth;
       near_weight += f->weight;
     }
     if (f->far_depth >= back->near_depth && f->near_depth <= back->far_depth) {
       far_sum += double(f->weight) * f->far_depth;
+      back_near_sum += double(f->weight) * f->near_depth;
       far_weight += f->weight;
     }
     if (labels_.parts) labels |= labels_(f->point);
@@ -85,6 +87,8 @@ bool Layer_peeler::next(Peeled_layer& layer) {
   // Normalization (the weights are positive: every fragment has exp(-x^2) with x bounded).
   layer.near_depth = near_weight > 0 ? near_sum / near_weight : double(first.near_depth);
   layer.far_depth = far_weight > 0 ? far_sum / far_weight : double(back->far_depth);
+  layer.front_far = near_weight > 0 ? front_far_sum / near_weight : double(first.far_depth);
+  layer.back_near = far_weight > 0 ? back_near_sum / far_weight : double(back->near_depth);
   layer.labels = labels;
   current_ = stop;
   return true;

@@ -9,9 +9,16 @@
 namespace pmorph::internal {
 
 /// A layer as blended from its fragments (near/far in view depth), with the labels of its points.
+/// `front_far` is the blended far depth of the cylinders overlapping the front cylinder (the group that
+/// gives `near_depth`), `back_near` the blended near depth of those overlapping the back cylinder (the group
+/// of `far_depth`): in a stack (Fig. 3, ray x1) [near, front_far] and [back_near, far] are the front and back
+/// groups' own depth ranges, whose centres are the two maximal balls of Sec. 4.2 (from the entry and from
+/// the exit); when all of a layer's cylinders overlap, both equal the layer's range.
 struct Peeled_layer {
   double near_depth = 0;
   double far_depth = 0;
+  double front_far = 0;
+  double back_near = 0;
   std::uint64_t labels = 0;
 };
 
@@ -32,7 +39,7 @@ struct Fragment_labels {
 /// - back visibility pass: the stack's cylinder reaching farthest;
 /// - blending + normalization: near = Gaussian-weighted mean of the near depths of the cylinders
 ///   overlapping the front cylinder in depth, far = same with the far depths of those overlapping the
-///   back cylinder (Sec. 4.2, Fig. 3).
+///   back cylinder (Sec. 4.2, Fig. 3); the same groups' far and near depths give front_far and back_near.
 class Layer_peeler {
  public:
   Layer_peeler(const Splat_fragment* begin, const Splat_fragment* end, Fragment_labels labels = {})

@@ -43,7 +43,6 @@ include(CGAL_TBB_support)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
-find_package(nanoflann REQUIRED)
 
 include(cmake/pmorph_warnings.cmake)
 # Before any target uses CMAKE_INSTALL_INCLUDEDIR: on a first configure it is only defined from here on.
@@ -65,7 +64,7 @@ target_include_directories(pmorph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(pmorph PUBLIC CGAL::CGAL CGAL::Eigen3_support CGAL::TBB_support
-                             PRIVATE PNG::PNG nlohmann_json::nlohmann_json nanoflann::nanoflann)
+                             PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_definitions(pmorph PUBLIC PMORPH_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(pmorph PROPERTIES POSITION_INDEPENDENT_CODE ON)
 pmorph_project_warnings(pmorph)

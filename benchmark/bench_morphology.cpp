@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -139,13 +140,26 @@ Query_sets make_queries(const Oriented_point_cloud& samples, double s, std::size
   return q;
 }
 
+// FNV-1a over the bytes of the projected points and normals: equal hashes = bit-identical outputs (across
+// thread counts and versions).
+std::uint64_t output_hash(const std::vector<Vector3>& points, const std::vector<Vector3>& normals, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&](const Vector3& v) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
+    for (std::size_t k = 0; k < sizeof(double) * 3; ++k) h = (h ^ bytes[k]) * 1099511628211ull;
+  };
+  for (std::size_t i = 0; i < n; ++i) mix(points[i]), mix(normals[i]);
+  return h;
+}
+
 void print_rate(const std::string& model, std::size_t points, const std::string& element, const std::string& queries,
-                int threads, std::size_t n, const Timing& t, double anchor_cpu_rate) {
+                int threads, std::size_t n, const Timing& t, double anchor_cpu_rate, std::uint64_t hash) {
   const double cpu_rate = double(n) / t.cpu;
   char ratio[32] = "";
   if (anchor_cpu_rate > 0) std::snprintf(ratio, sizeof ratio, "%.2fx", cpu_rate / anchor_cpu_rate);
-  std::printf("| %s | %zu | %s | %s | %d | %.3g | %.3g | %s |\n", model.c_str(), points, element.c_str(),
-              queries.c_str(), threads, double(n) / t.wall, cpu_rate, ratio);
+  std::printf("| %s | %zu | %s | %s | %d | %.3g | %.3g | %s | %.2f | %016llx |\n", model.c_str(), points, element.c_str(),
+              queries.c_str(), threads, double(n) / t.wall, cpu_rate, ratio, t.cpu,
+              static_cast<unsigned long long>(hash));
   std::fflush(stdout);
 }
 
@@ -160,7 +174,7 @@ std::vector<double> throughput_rows(const std::string& model, const Point_set_su
   const Morphological_projector<Element> projector(surface, element, Morphology_side::dilation, parameters);
   const double setup = std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<double> rates;
-  std::vector<Vector3> out(n);
+  std::vector<Vector3> out(n), normals(n);
   struct Set {
     const char* label;
     const std::vector<Vector3>* queries;
@@ -172,26 +186,30 @@ std::vector<double> throughput_rows(const std::string& model, const Point_set_su
     const std::size_t m = std::min(n, x.size());
     double cpu_rate = 0;
     for (int threads : {1, 2}) {
-      const Timing t = timed(m, threads, [&](std::size_t i) { out[i] = projector.project(x[i]).point; });
+      const Timing t = timed(m, threads, [&](std::size_t i) {
+        const Morphological_projection r = projector.project(x[i]);
+        out[i] = r.point, normals[i] = r.normal;
+      });
       print_rate(model, surface.samples().size(), name, sets[k].label, threads, m, t,
-                 k < reference_cpu_rate.size() ? reference_cpu_rate[k] : 0);
+                 k < reference_cpu_rate.size() ? reference_cpu_rate[k] : 0, output_hash(out, normals, m));
       if (threads == 1) cpu_rate = double(m) / t.cpu;
     }
     rates.push_back(cpu_rate);
   }
-  std::printf("|  |  | (%s: projector set-up %.2f s wall) |  |  |  |  |  |\n", name.c_str(), setup);
+  std::printf("|  |  | (%s: projector set-up %.2f s wall) |  |  |  |  |  |  |  |\n", name.c_str(), setup);
   return rates;
 }
 
 // The rate table's header; the last column is the CPU rate over that of `anchor` (1 thread, same queries).
 std::string rate_header(const std::string& anchor) {
   return "| model | points | element | queries | threads | P_SE/s (wall) | P_SE per CPU-second | CPU rate / " + anchor +
-         " |\n|---|---|---|---|---|---|---|---|\n";
+         " | CPU s | output hash |\n|---|---|---|---|---|---|---|---|---|---|\n";
 }
 
 // Only the sphere's closest-sample path (for profiling and quick re-measurements).
 void throughput_sphere() {
-  std::printf("%s", rate_header("mean shift").c_str());
+  pmorph_bench::print_load();
+  std::printf("\n%s", rate_header("mean shift").c_str());
   const Triangle_mesh mesh = read_triangle_mesh(cgal_data("meshes/fandisk.off"));
   const Oriented_point_cloud input = sample_to_count(mesh, 1200000);
   const auto surface = make_point_set_surface(Surface_kind::apss, input, Pss_parameters());
@@ -199,11 +217,14 @@ void throughput_sphere() {
   const Query_sets q = make_queries(input, s, 1000000);
   for (int repeat = 0; repeat < 3; ++repeat)
     throughput_rows("fandisk", *surface, Ball_element(s), "sphere, closest sample", q, 1000000, {});
+  std::printf("\n");
+  pmorph_bench::print_load();
 }
 
 void throughput() {
   std::printf("## Throughput of the morphological projection P_SE on a 1.2M-point fandisk (s = 3 %%)\n\n");
-  std::printf("%s", rate_header("mean shift").c_str());
+  pmorph_bench::print_load();
+  std::printf("\n%s", rate_header("mean shift").c_str());
   const Triangle_mesh mesh = read_triangle_mesh(cgal_data("meshes/fandisk.off"));
   const Oriented_point_cloud input = sample_to_count(mesh, 1200000);
   const auto surface = make_point_set_surface(Surface_kind::apss, input, Pss_parameters());
@@ -238,6 +259,7 @@ void throughput() {
     }
   }
   std::printf("\n");
+  pmorph_bench::print_load();
 }
 
 // The paper's Table 1 on CGAL data models sampled to its sizes (75k ... 1.2M points), s = 3 % of the

@@ -1,7 +1,9 @@
-// The uniform-grid neighbour search against brute force, on well-behaved and degenerate inputs.
+// The neighbour searches (the uniform grid, the closest-sample tree of the morphology) against brute force,
+// on well-behaved and degenerate inputs.
 #include <pmorph/error.h>
 #include <pmorph/internal/neighbor_search.h>
 #include <pmorph/internal/parallel.h>
+#include <pmorph/morphology/internal/closest_sample.h>
 #include <pmorph/morphology/internal/poisson_disk.h>
 
 #include <gtest/gtest.h>
@@ -209,4 +211,76 @@ TEST(NeighborSearch, PoissonDiskGridMatchesBruteForce) {
     EXPECT_EQ(grid.points(), accepted);
     EXPECT_GT(accepted.size(), 100u);
   }
+}
+
+// The morphology's closest-sample tree (boxes and slabs) against brute force: the nearest sample with ties
+// to the smallest index, with and without a hint, and the ball query (strictly inside the radius).
+namespace {
+
+double distance2(const Vector3& q, const Vector3& p) {
+  const double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+std::size_t brute_nearest(const std::vector<Vector3>& pts, const Vector3& q) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (distance2(q, pts[i]) < distance2(q, pts[best])) best = i;
+  return best;
+}
+
+void check_closest_samples(const std::vector<Vector3>& pts, const std::vector<Vector3>& queries,
+                           const std::vector<double>& radii) {
+  const pmorph::internal::Closest_sample_search search(pts);
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
+  std::vector<std::size_t> got;
+  for (const Vector3& q : queries) {
+    const std::size_t expected = brute_nearest(pts, q);
+    ASSERT_EQ(search.nearest(q), expected);
+    for (std::size_t hint : {pick(rng), pick(rng), expected, pts.size()}) ASSERT_EQ(search.nearest(q, hint), expected);
+    for (double r : radii) {
+      std::vector<std::size_t> ref;
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        if (distance2(q, pts[i]) < r * r) ref.push_back(i);
+      search.in_ball(q, r, got);
+      ASSERT_EQ(got, ref) << "radius " << r;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(ClosestSampleSearch, MatchesBruteForce) {
+  // A sphere (curved patches: thick slabs near the root, thin ones at the leaves), queried on it, inside,
+  // far outside and one element radius above it (the dilation's seeds).
+  const auto sphere = sphere_points(20000, 18);
+  std::vector<Vector3> queries = sphere_points(100, 19);
+  for (const Vector3& q : sphere_points(100, 20)) queries.push_back(1.3 * q), queries.push_back(0.6 * q);
+  for (const Vector3& q : cube_points(50, 21)) queries.push_back(5 * q);
+  queries.push_back(sphere[123]);
+  check_closest_samples(sphere, queries, {0, 0.01, 0.05, 0.4, 3});
+  // A volume sampling and large coordinates.
+  check_closest_samples(cube_points(5000, 22), cube_points(100, 23), {0.05, 0.3});
+  const Vector3 offset(1e6, -2e6, 3e6);
+  std::vector<Vector3> far_queries = sphere_points(100, 24, offset);
+  for (Vector3& q : far_queries) q = offset + 1.2 * (q - offset);
+  check_closest_samples(sphere_points(5000, 25, offset), far_queries, {0.01, 0.5});
+}
+
+TEST(ClosestSampleSearch, TiesAndDegenerateInputs) {
+  // A doubled planar grid: every sample has a duplicate and queries over grid points tie 4 or 8 ways.
+  std::vector<Vector3> plane;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) plane.emplace_back(i * 0.1, j * 0.1, 0), plane.emplace_back(i * 0.1, j * 0.1, 0);
+  std::vector<Vector3> queries{Vector3(2.5, 2.5, 0), Vector3(2.55, 2.45, 0.3), Vector3(-1, 7, 0),
+                               Vector3(1.05, 1.05, 0)};
+  for (int k = 0; k < 40; ++k) queries.emplace_back(0.1 * k + 0.05, 0.07 * k, 0.5);
+  check_closest_samples(plane, queries, {0, 0.1, 0.15, 1});
+  // All points identical, a collinear set and a single point.
+  check_closest_samples(std::vector<Vector3>(100, Vector3(1, 2, 3)), {Vector3(1, 2, 3), Vector3(0, 0, 0)}, {0, 1, 10});
+  std::vector<Vector3> line;
+  for (int i = 0; i < 1000; ++i) line.emplace_back(0.01 * i, 0.02 * i, -0.01 * i);
+  check_closest_samples(line, {Vector3(3, 6, -3), Vector3(0, 1, 0), Vector3(-5, 0, 0)}, {0.05, 2});
+  check_closest_samples({Vector3(0.5, 0.5, 0.5)}, {Vector3(0, 0, 0), Vector3(0.5, 0.5, 0.5)}, {0, 1});
 }

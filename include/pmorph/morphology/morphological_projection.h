@@ -67,8 +67,8 @@ struct Morphological_projection_parameters {
   /// mean of the samples lies off a curved surface by about curvature x sigma^2).
   bool snap_to_surface = true;
   /// Euclidean balls only: fit the element exactly instead of by mean shift. For B_c(x) = |x - c| - s the
-  /// minimiser of Eq. 9 over the samples is the nearest sample to x at any distance, found by a kd-tree;
-  /// false runs the paper's mean shift as for every other element (kept for comparison).
+  /// minimiser of Eq. 9 over the samples is the nearest sample to x at any distance, found by a tree of
+  /// boxes and slabs; false runs the paper's mean shift as for every other element (kept for comparison).
   bool closest_sample_ball = true;
 };
 

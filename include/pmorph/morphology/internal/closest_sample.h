@@ -10,10 +10,10 @@
 
 namespace pmorph::internal {
 
-/// The nearest sample to a query at any distance, through a kd-tree (nanoflann, compiled in src/lib so that
-/// users of the headers do not need it). The uniform grid of Neighbor_search answers the mean shift's small
-/// balls well, but a nearest search from a point one element radius (tens of spacings) off the surface
-/// scans rings of empty cells; the kd-tree's bounding boxes prune them (benchmark/README.md, Morphology).
+/// The nearest sample to a query at any distance, through a tree of boxes and slabs (closest_sample.cpp).
+/// The uniform grid of Neighbor_search answers the mean shift's small balls well, but a nearest search
+/// from a point one element radius (tens of spacings) off the surface scans rings of empty cells; the
+/// tree's bounds prune them (benchmark/README.md, Morphology).
 /// Const queries, thread safe; copies share the (immutable) tree.
 class Closest_sample_search {
  public:
@@ -25,7 +25,7 @@ class Closest_sample_search {
   /// The same answer, faster when sample `hint` is near the nearest one: its distance bounds the search
   /// from the start (any index is valid; out of range means no hint).
   std::size_t nearest(const Vector3& q, std::size_t hint) const;
-  /// The indices of the samples with |p - q| <= radius, increasing (replaces the contents of `out`).
+  /// The indices of the samples with |p - q| < radius, increasing (replaces the contents of `out`).
   void in_ball(const Vector3& q, double radius, std::vector<std::size_t>& out) const;
 
  private:

@@ -246,7 +246,7 @@ double Morphological_projector<E>::unrepresented_minimum(const Vector3& x, const
   if (closest_.empty()) {
     fine_.for_each_in_ball(x, radius, [&](std::size_t i, double) { visit(i); });
   } else {
-    // The ball reaches one element radius from x: the kd-tree skips the empty cells the grid would scan.
+    // The ball reaches one element radius from x: the tree skips the empty cells the grid would scan.
     thread_local std::vector<std::size_t> found;
     closest_.in_ball(x, radius, found);
     for (std::size_t i : found) visit(i);  // increasing index: the same winner as the grid's scan

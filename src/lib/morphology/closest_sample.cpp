@@ -18,8 +18,8 @@ namespace {
 
 // Up to this many samples per leaf (64 to 128 in a leaf). The slab bound below keeps the visited leaves to
 // those under the query, so leaves much larger than a plain kd-tree's pay: fewer levels to descend, and a
-// leaf is one vectorised scan. On 1.2M fandisk samples, 16 / 32 / 64 / 128 / 256 took 1.00 / 0.94 / 0.88 /
-// 0.84 / 0.92 of the time of 16 per nearest query one element radius off the surface (benchmark/README.md).
+// leaf is one vectorised scan. Nearest queries one element radius off 1.2M fandisk samples, CPU time per
+// query against 16: 32 0.92, 64 0.87, 128 0.86, 256 0.92 (scalar scans; 128 vectorised: 0.82).
 constexpr std::uint32_t leaf_size = 128;
 
 // A node's points lie in its box and in its slab: the cylinder of axis n through c, a <= (p - c).n <= b,

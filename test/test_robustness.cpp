@@ -3,7 +3,9 @@
 // memory budget refuses a request before doing any work; bad parameters and degenerate clouds give the
 // documented exception or status; cancellation leaves nothing behind.
 #include <pmorph/collision/collide.h>
+#include <pmorph/internal/neighbor_search.h>
 #include <pmorph/io/read_point_cloud.h>
+#include <pmorph/io/read_triangle_mesh.h>
 #include <pmorph/morphology/dilate.h>
 #include <pmorph/morphology/morphology_sampling.h>
 #include <pmorph/morphology/morphology_sequence.h>
@@ -20,7 +22,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -357,8 +361,8 @@ std::string write_xyz(const std::string& name, int n) {
   return path;
 }
 
-// Reading: the file's loading, the parser (every 65536 lines), the normal estimation (CGAL's jet fit, then
-// the MST); cancelled at the end too, nothing is returned.
+// Reading: the file's loading, the parser (every 65536 lines), the normal estimation (grid, neighbours, jet
+// fit, MST); cancelled at the end too, nothing is returned.
 TEST(Cancellation, ReadingStopsWhileLoadingParsingAndEstimatingNormals) {
   const std::string large = write_xyz("large.xyz", 200000), small = write_xyz("small.xyz", 3000);
   Read_options options;
@@ -368,7 +372,7 @@ TEST(Cancellation, ReadingStopsWhileLoadingParsingAndEstimatingNormals) {
     options.callback = callback;
     return read_point_cloud(large, options);
   });
-  // With the estimation: reading 0-25 %, the jet fit 25-85 %, the MST 85-100 %, a last poll at 100 %.
+  // With the estimation: reading 0-25 %, the estimation 25-100 % (below), a last poll at 100 %.
   options.estimate_normals = true;
   expect_cancelled("normal estimation", {0.25, 0.5, 0.999}, [&](const Progress_callback& callback) {
     options.callback = callback;
@@ -430,6 +434,124 @@ TEST(Cancellation, SurfaceConstructionAndMeshSamplingStop) {
     sampling.callback = callback;
     return sample_triangle_soup(cube, sampling);
   });
+}
+
+
+// The sections that used to be polled only before and after (issue 6 §3) now poll inside: a cut at `at`
+// is refused at a poll that comes before `section_end`, the end of the section holding `at`.
+template <typename F>
+void expect_stopped_inside(const std::string& what, double at, double section_end, F f) {
+  Canceller canceller(at);
+  EXPECT_THROW(f(canceller.callback()), Operation_cancelled) << what;
+  EXPECT_GE(canceller.refused_at(), at) << what;
+  EXPECT_LT(canceller.refused_at(), section_end) << what << ": no poll inside the section";
+  EXPECT_LE(canceller.work_after(), 0.05) << what;
+}
+
+// The grid: a callback counting calls, refusing at the k-th: the construction throws at that call.
+TEST(Cancellation, NeighborGridConstructionPollsInside) {
+  const Oriented_point_cloud cloud = sphere(1, Vector3::Zero(), 300000);
+  int calls = 0;
+  internal::Neighbor_search counted(cloud.points, 0, [&](double) { return ++calls > 0; });
+  EXPECT_EQ(counted.size(), cloud.size());
+  // Bounding box (5 polls), two layouts (3 passes of 5 polls and the prefix sum over their cells, each).
+  ASSERT_GE(calls, 20);
+  for (int k : {2, calls / 2, calls - 1}) {
+    int seen = 0;
+    EXPECT_THROW(internal::Neighbor_search(cloud.points, 0, [&](double) { return ++seen < k; }), Operation_cancelled) << k;
+    EXPECT_EQ(seen, k);  // nothing polled after the refusal
+  }
+  // Through the point set surface (grid 0-10 %: the second layout is 5-10 %) and the mesh sampler (the
+  // candidates' grid 10-20 %; a unit cube at spacing 0.01: 350 000 candidates).
+  expect_stopped_inside("surface grid", 0.06, 0.1, [&](const Progress_callback& callback) {
+    Pss_parameters parameters;
+    parameters.callback = callback;
+    return make_point_set_surface(Surface_kind::apss, cloud, parameters);
+  });
+  Triangle_soup cube;
+  for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1));
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  expect_stopped_inside("mesh sampler grid", 0.12, 0.2, [&](const Progress_callback& callback) {
+    Mesh_sampling_options sampling;
+    sampling.spacing = 0.01;
+    sampling.callback = callback;
+    return sample_triangle_soup(cube, sampling);
+  });
+}
+
+// Normal estimation, each stage: the grid 0-5 %, the neighbours 5-25 %, the jet fit 25-70 % (parallel
+// loops: their last report closes the section), the MST's graph 70-73 %, Prim 73-100 %.
+TEST(Cancellation, NormalEstimationPollsInEveryStage) {
+  Oriented_point_cloud cloud;
+  cloud.points = sphere(1, Vector3::Zero(), 30000).points;
+  const std::vector<std::pair<double, double>> cuts = {{0.01, 0.05}, {0.06, 0.25 + 1e-12}, {0.3, 0.7 + 1e-12},
+                                                       {0.701, 0.73}, {0.75, 1.0}, {0.95, 1.0}};
+  for (const auto& [at, end] : cuts)
+    expect_stopped_inside("normal estimation at " + std::to_string(at), at, end,
+                          [&](const Progress_callback& callback) { return estimate_and_orient_normals(cloud, 18, callback); });
+  EXPECT_FALSE(cloud.has_normals());
+}
+
+// A torus mesh of about `vertices` vertices written as OFF, OBJ and binary STL.
+std::vector<std::string> write_torus_meshes(std::size_t vertices) {
+  const auto nv = std::size_t(std::sqrt(double(vertices) / 3)), nu = 3 * nv;
+  std::vector<Vector3> v;
+  std::vector<std::array<std::size_t, 3>> t;
+  for (std::size_t i = 0; i < nu; ++i)
+    for (std::size_t j = 0; j < nv; ++j) {
+      const double a = 2 * M_PI * double(i) / double(nu), b = 2 * M_PI * double(j) / double(nv);
+      v.emplace_back((1 + 0.35 * std::cos(b)) * std::cos(a), (1 + 0.35 * std::cos(b)) * std::sin(a), 0.35 * std::sin(b));
+      auto id = [&](std::size_t x, std::size_t y) { return (x % nu) * nv + (y % nv); };
+      t.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      t.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  const std::string off = temporary_path("torus.off"), obj = temporary_path("torus.obj"), stl = temporary_path("torus.stl");
+  std::string text = "OFF\n" + std::to_string(v.size()) + " " + std::to_string(t.size()) + " 0\n", obj_text;
+  char line[96];
+  for (const Vector3& p : v) {
+    std::snprintf(line, sizeof line, "%.7g %.7g %.7g\n", p.x(), p.y(), p.z());
+    text += line;
+    obj_text += "v ";
+    obj_text += line;
+  }
+  for (const auto& f : t) {
+    text += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+    obj_text += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+  }
+  std::ofstream(off, std::ios::binary) << text;
+  std::ofstream(obj, std::ios::binary) << obj_text;
+  std::string bytes(80, ' ');
+  const auto count = std::uint32_t(t.size());
+  bytes.append(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& f : t) {
+    float record[12] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) record[3 + 3 * k + c] = float(v[f[std::size_t(k)]][c]);
+    bytes.append(reinterpret_cast<const char*>(record), 48);
+    bytes.append(2, '\0');
+  }
+  std::ofstream(stl, std::ios::binary) << bytes;
+  return {off, obj, stl};
+}
+
+// Mesh files: loading 0-30 %, parsing 30-100 % polled every 65536 vertices, faces or triangles; through
+// read_point_cloud (the mesh 0-20 %, its sampling 20-100 %) too.
+TEST(Cancellation, MeshParsingPollsInside) {
+  const std::vector<std::string> paths = write_torus_meshes(100000);
+  for (const std::string& path : paths) {
+    EXPECT_EQ(read_triangle_soup(path).triangles.size(), 2 * 182u * 546u) << path;
+    expect_stopped_inside(path + " parsing", 0.5, 1.0, [&](const Progress_callback& callback) {
+      return read_triangle_soup(path, callback);
+    });
+    expect_stopped_inside(path + " read_point_cloud", 0.1, 0.2, [&](const Progress_callback& callback) {
+      Read_options options;
+      options.sample_spacing = 0.05;
+      options.callback = callback;
+      return read_point_cloud(path, options);
+    });
+    std::filesystem::remove(path);
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace pmorph::internal {
@@ -27,8 +28,12 @@ class Neighbor_search {
  public:
   Neighbor_search() = default;
   /// cell_size <= 0: chosen from the point density (about 8-16 points per cell). Throws Input_error on a
-  /// non-finite point and Parameter_error on more than 2^32 - 2 points.
-  explicit Neighbor_search(const std::vector<Vector3>& points, double cell_size = 0);
+  /// non-finite point and Parameter_error on more than 2^32 - 2 points. `callback` is told the fraction of
+  /// the construction done every `points_between_polls` points or cells (a few ms: the build of a 5M-point
+  /// grid takes hundreds of ms); Operation_cancelled when it returns false.
+  explicit Neighbor_search(const std::vector<Vector3>& points, double cell_size = 0,
+                           const std::function<bool(double)>& callback = {});
+  static constexpr std::size_t points_between_polls = std::size_t(1) << 16;
 
   std::size_t size() const { return points_.size(); }
   double cell_size() const { return h_; }
@@ -63,7 +68,9 @@ class Neighbor_search {
   const Vector3& slot_point(std::size_t slot) const { return points_[slot]; }
 
  private:
-  void layout(const std::vector<Vector3>& points, double cell_size);
+  // Polls report(fraction) between [begin, end) of the construction's progress.
+  void layout(const std::vector<Vector3>& points, double cell_size, const std::function<bool(double)>& callback,
+              double begin, double end);
   std::int64_t clamped_cell(double local, int axis) const {
     const double c = std::floor(local * inv_h_);
     if (!(c > 0)) return 0;

@@ -22,8 +22,9 @@ struct Read_options {
   /// Missing normals are an Input_error instead of being estimated.
   bool require_normals = false;
   /// When normals are missing (and not required): estimate them with a jet fit on this many neighbours
-  /// and orient them with a minimum spanning tree (CGAL::jet_estimate_normals, CGAL::mst_orient_normals).
-  /// false: return the cloud without normals.
+  /// and orient them with a minimum spanning tree (estimate_and_orient_normals(): the method of
+  /// CGAL::jet_estimate_normals and CGAL::mst_orient_normals, interruptible). false: return the cloud
+  /// without normals.
   bool estimate_normals = true;
   unsigned int normal_neighbors = 18;
   /// Seed of the mesh sampler: the same seed gives the same samples.
@@ -31,8 +32,8 @@ struct Read_options {
   /// Mesh sampling refuses (Parameter_error) a spacing that would produce more points than this.
   std::size_t max_points = 50'000'000;
   /// Progress and cancellation: loading and parsing (polled every few MB and every 65536 lines or
-  /// elements), mesh sampling, normal estimation (CGAL's jet fit; its MST orientation takes no callback and
-  /// is polled before and after). Returning false stops with Operation_cancelled; nothing is returned.
+  /// elements), mesh sampling, normal estimation (every stage, every few ms). Returning false stops with
+  /// Operation_cancelled; nothing is returned.
   Progress_callback callback;
 };
 
@@ -69,10 +70,13 @@ Oriented_point_cloud read_point_cloud(const std::string& path, const Read_option
                                       Read_report* report = nullptr);
 
 /// \ingroup PkgPmorphIO
-/// Estimates normals of `cloud` with a jet fit over `k` neighbours and orients them with CGAL's minimum
-/// spanning tree. Returns how many normals the MST could not orient (they keep the jet fit's sign).
-/// Throws Input_error when the cloud has fewer than 3 points, Operation_cancelled when `callback` stops the
-/// work (the cloud's normals are then unchanged).
+/// Estimates normals of `cloud` with a jet fit over each point and its `k` nearest neighbours (CGAL's
+/// Monge_via_jet_fitting, degree 2, as CGAL::jet_estimate_normals) and orients them along a minimum
+/// spanning tree of the k-nearest-neighbour graph (Hoppe et al. 1992, as CGAL::mst_orient_normals: weights
+/// 1 - |n_i . n_j|, from the highest point, whose normal points to +z). Returns how many normals the tree
+/// could not reach (they keep the jet fit's sign). Throws Input_error when the cloud has fewer than 3
+/// points, Operation_cancelled when `callback` stops the work (polled every few ms in every stage; the
+/// cloud's normals are then unchanged).
 std::size_t estimate_and_orient_normals(Oriented_point_cloud& cloud, unsigned int k = 18,
                                         const Progress_callback& callback = {});
 

@@ -8,6 +8,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <functional>
 #include <string>
 
 namespace pmorph {
@@ -20,8 +21,10 @@ using Triangle_mesh = CGAL::Surface_mesh<CGAL::Epick::Point_3>;
 /// binary; the facet normal stored in the file is ignored, orientation comes from the vertex order) and `.ply`
 /// (element `face` with list `vertex_indices` or `vertex_index`). Polygons with more than three vertices are
 /// fan-triangulated. Throws Input_error naming the file and line/element for malformed, truncated or lying
-/// files, out-of-range indices, non-finite coordinates and files with no triangle.
-Triangle_soup read_triangle_soup(const std::string& path);
+/// files, out-of-range indices, non-finite coordinates and files with no triangle. `callback` (progress in
+/// [0, 1], return false to stop) is polled while loading (every few MB) and parsing (every 65 536 vertices,
+/// faces or triangles); Operation_cancelled when it stops.
+Triangle_soup read_triangle_soup(const std::string& path, const std::function<bool(double)>& callback = {});
 
 /// \ingroup PkgPmorphIO
 /// Reads a polygon file (formats of read_triangle_soup()) as a CGAL::Surface_mesh: duplicate points are

@@ -20,13 +20,22 @@ constexpr std::size_t density_samples = 256;
 constexpr double cell_per_density_radius = 1.6;
 }  // namespace
 
-Neighbor_search::Neighbor_search(const std::vector<Vector3>& points, double cell_size) {
+namespace {
+void poll(const std::function<bool(double)>& callback, double fraction) {
+  if (callback && !callback(fraction)) throw Operation_cancelled("neighbour grid: construction cancelled");
+}
+}  // namespace
+
+Neighbor_search::Neighbor_search(const std::vector<Vector3>& points, double cell_size, const std::function<bool(double)>& callback) {
   const std::size_t n = points.size();
   if (n >= std::size_t(std::numeric_limits<std::uint32_t>::max()) - 1)
     throw Parameter_error("Neighbor_search: too many points (" + std::to_string(n) + ", at most 2^32 - 2)");
   if (n == 0) return;
   Vector3 lo = points[0], hi = points[0];
+  // Progress: the bounding box 0-10 %, the first layout (the density guess) 10-50 %, the final one 50-100 %
+  // (or 10-100 % with a given cell size).
   for (std::size_t i = 0; i < n; ++i) {
+    if (i % points_between_polls == 0) poll(callback, 0.1 * double(i) / double(n));
     if (!points[i].allFinite())
       throw Input_error("Neighbor_search: point " + std::to_string(i) + " has a non-finite coordinate");
     lo = lo.cwiseMin(points[i]);
@@ -39,14 +48,14 @@ Neighbor_search::Neighbor_search(const std::vector<Vector3>& points, double cell
   slack_ = 8 * DBL_EPSILON * max_abs;
 
   if (cell_size > 0 && std::isfinite(cell_size)) {
-    layout(points, cell_size);
+    layout(points, cell_size, callback, 0.1, 1.0);
     return;
   }
   const double max_extent = extent_.maxCoeff();
   // First guess: a volume filling grid; for surface samplings its cells are too large, which is fine to
   // measure the density from a few k-nearest queries.
   const double guess = max_extent > 0 ? max_extent / std::cbrt(std::max(1.0, double(n) / 12.0)) : 1.0;
-  layout(points, guess);
+  layout(points, guess, callback, 0.1, 0.5);
   if (n < 2) return;
   const std::size_t k = std::min(n, density_neighbors + 1);  // the sample itself comes first
   const std::size_t m = std::min(n, density_samples);
@@ -61,10 +70,11 @@ Neighbor_search::Neighbor_search(const std::vector<Vector3>& points, double cell
   }
   std::nth_element(radii.begin(), radii.begin() + std::ptrdiff_t(m / 2), radii.end());
   const double r = radii[m / 2];
-  if (r > 0) layout(points, cell_per_density_radius * r);
+  if (r > 0) layout(points, cell_per_density_radius * r, callback, 0.5, 1.0);
 }
 
-void Neighbor_search::layout(const std::vector<Vector3>& points, double cell_size) {
+void Neighbor_search::layout(const std::vector<Vector3>& points, double cell_size, const std::function<bool(double)>& callback,
+                             double begin, double end) {
   const std::size_t n = points.size();
   const double max_extent = extent_.maxCoeff();
   double h = std::max({cell_size, 1e-12 * max_extent, 4 * slack_, DBL_MIN * 1e10});
@@ -81,22 +91,48 @@ void Neighbor_search::layout(const std::vector<Vector3>& points, double cell_siz
   for (int a = 0; a < 3; ++a) dims_[a] = std::int64_t(std::floor(extent_[a] / h)) + 1;
   const auto cells = std::size_t(dims_[0] * dims_[1] * dims_[2]);
 
-  // Counting sort by cell, stable in the original order (deterministic slots).
+  // Counting sort by cell, stable in the original order (deterministic slots). Three passes over the points
+  // and one over the cells (up to 8 n + 64), each polled every points_between_polls.
+  const double step = (end - begin) / 4;
+  auto poll_at = [&](std::size_t i, std::size_t count, int pass) {
+    if (i % points_between_polls == 0) poll(callback, begin + step * (pass + double(i) / double(count)));
+  };
   std::vector<std::uint32_t> cell_of(n);
-  cell_start_.assign(cells + 1, 0);
+  cell_start_.clear();  // (frees the first layout's cells before allocating the second's)
+  cell_start_.shrink_to_fit();
+  poll(callback, begin);
+  // The cells (up to 8 n + 64 counters: 160 MB for 5 million points) are zero-filled chunk by chunk: at once,
+  // that alone was a pause of tens of ms without a poll.
+  cell_start_.reserve(cells + 1);
+  for (std::size_t c = 0; c < cells + 1; c += points_between_polls) {
+    poll_at(c, cells + 1, 0);
+    cell_start_.resize(std::min(cells + 1, c + points_between_polls), 0);
+  }
   for (std::size_t i = 0; i < n; ++i) {
+    poll_at(i, n, 0);
     const Vector3 local = points[i] - origin_;
     const std::int64_t c =
         (clamped_cell(local.z(), 2) * dims_[1] + clamped_cell(local.y(), 1)) * dims_[0] + clamped_cell(local.x(), 0);
     cell_of[i] = std::uint32_t(c);
     ++cell_start_[std::size_t(c) + 1];
   }
-  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  for (std::size_t c = 0; c < cells; ++c) {
+    poll_at(c, cells, 1);
+    cell_start_[c + 1] += cell_start_[c];
+  }
+  poll(callback, begin + 2 * step);
   points_.resize(n);
   index_.resize(n);
   slot_of_.resize(n);
-  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  std::vector<std::uint32_t> fill;  // copied chunk by chunk, for the same reason
+  fill.reserve(cells);
+  for (std::size_t c = 0; c < cells; c += points_between_polls) {
+    poll_at(c, cells, 2);
+    fill.insert(fill.end(), cell_start_.begin() + std::ptrdiff_t(c),
+                cell_start_.begin() + std::ptrdiff_t(std::min(cells, c + points_between_polls)));
+  }
   for (std::size_t i = 0; i < n; ++i) {
+    poll_at(i, n, 3);
     const std::uint32_t s = fill[cell_of[i]]++;
     points_[s] = points[i];
     index_[s] = std::uint32_t(i);

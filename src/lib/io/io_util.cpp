@@ -19,13 +19,17 @@ std::string read_file(const std::string& path, const Progress_callback& callback
   if (!file) fail(path, std::string("cannot open: ") + std::strerror(errno));
   std::string bytes;
   // Sized from the file system, not from anything written inside the file; grows if the file does.
-  bytes.resize(static_cast<std::size_t>(std::max<off_t>(info.st_size, 0)));
+  const auto size = static_cast<std::size_t>(std::max<off_t>(info.st_size, 0));
+  // Reserved, then resized chunk by chunk: zero-filling (and faulting in) a large file's buffer at once took
+  // tens of ms before the first poll.
+  bytes.reserve(size);
   // Chunks of 4 MB: a few ms each from the page cache, ~40 ms from a 100 MB/s disk, between two polls.
   constexpr std::size_t chunk = std::size_t(4) << 20;
   std::size_t got = 0;
-  while (got < bytes.size()) {
-    report_progress(callback, double(got) / double(bytes.size()), path);
-    const std::size_t n = std::fread(bytes.data() + got, 1, std::min(chunk, bytes.size() - got), file.get());
+  while (got < size) {
+    report_progress(callback, double(got) / double(size), path);
+    bytes.resize(got + std::min(chunk, size - got));
+    const std::size_t n = std::fread(bytes.data() + got, 1, bytes.size() - got, file.get());
     got += n;
     if (n == 0) break;
   }

@@ -22,8 +22,9 @@ inline void report_progress(const Progress_callback& callback, double fraction, 
   if (callback && !callback(fraction)) throw Operation_cancelled(path + ": reading cancelled");
 }
 
-/// The readers poll their callback every this many lines or elements (about 10 ms of parsing).
-constexpr std::size_t items_between_polls = std::size_t(1) << 16;
+/// The readers poll their callback every this many lines or elements: about 10 ms of parsing for the
+/// slowest records (a text line of 6 numbers takes ~1.5 us; 65536 of them, the interval before, ~100 ms).
+constexpr std::size_t items_between_polls = std::size_t(1) << 13;
 
 /// The whole file. Input_error when it is missing, a directory or unreadable. Read in chunks of a few MB,
 /// with `callback` told the fraction read before each (Operation_cancelled when it stops).
@@ -162,7 +163,8 @@ Oriented_point_cloud parse_xyz(const std::string& path, const std::string& text,
                                const Progress_callback& callback = {});
 
 /// Parses a mesh file held in `bytes`; `ext` (".off", ".obj", ".stl", ".ply") chooses the format.
-Triangle_soup parse_triangle_soup(const std::string& path, const std::string& ext, const std::string& bytes);
+Triangle_soup parse_triangle_soup(const std::string& path, const std::string& ext, const std::string& bytes,
+                                  const Progress_callback& callback = {});
 
 }  // namespace pmorph::io_internal
 

@@ -3,8 +3,10 @@
 
 #include "io_util.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 
 namespace pmorph {
 
@@ -16,6 +18,25 @@ using io_internal::quoted;
 void add_polygon(Triangle_soup& soup, const std::vector<std::size_t>& polygon) {
   for (std::size_t i = 1; i + 1 < polygon.size(); ++i) soup.triangles.push_back({polygon[0], polygon[i], polygon[i + 1]});
 }
+
+/// Polls `callback` every items_between_polls records (vertices, faces, triangles) with the fraction done.
+class Record_poll {
+ public:
+  Record_poll(const std::string& path, const Progress_callback& callback) : path_(path), callback_(callback) {}
+  void operator()(double fraction) {
+    if (callback_ && count_++ % io_internal::items_between_polls == 0)
+      io_internal::report_progress(callback_, fraction, path_);
+  }
+  /// The fraction of `size` bytes at `position`.
+  static double at(std::size_t position, std::size_t size) {
+    return double(position) / double(std::max<std::size_t>(1, size));
+  }
+
+ private:
+  const std::string& path_;
+  const Progress_callback& callback_;
+  std::size_t count_ = 0;
+};
 
 std::string line_at(std::size_t line) { return "line " + std::to_string(line) + ": "; }
 
@@ -31,8 +52,9 @@ Vector3 read_point(const std::string& path, io_internal::Tokenizer& tokens, cons
   return p;
 }
 
-Triangle_soup read_off(const std::string& path, const std::string& text) {
+Triangle_soup read_off(const std::string& path, const std::string& text, const Progress_callback& callback) {
   io_internal::Tokenizer tokens(text, 0, 1, true);
+  Record_poll poll(path, callback);
   std::string_view token;
   if (!tokens.skip_blank_lines() || !tokens.next_on_line(token)) fail(path, "empty file");
   // OFF, COFF, NOFF, CNOFF, NCOFF, STOFF...: the prefixes only add per-vertex values, which are skipped.
@@ -58,6 +80,7 @@ Triangle_soup read_off(const std::string& path, const std::string& text) {
   soup.vertices.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(nv, text.size() / 6)));
   soup.triangles.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(nf, text.size() / 8)));
   for (std::uint64_t i = 0; i < nv; ++i) {
+    poll(Record_poll::at(tokens.position(), text.size()));
     tokens.next_line();
     if (!tokens.skip_blank_lines())
       fail(path, "data ends at vertex " + std::to_string(i) + " of " + std::to_string(nv) + " (truncated file?)");
@@ -65,6 +88,7 @@ Triangle_soup read_off(const std::string& path, const std::string& text) {
   }
   std::vector<std::size_t> polygon;
   for (std::uint64_t f = 0; f < nf; ++f) {
+    poll(Record_poll::at(tokens.position(), text.size()));
     tokens.next_line();
     if (!tokens.skip_blank_lines())
       fail(path, "data ends at face " + std::to_string(f) + " of " + std::to_string(nf) + " (truncated file?)");
@@ -88,13 +112,16 @@ Triangle_soup read_off(const std::string& path, const std::string& text) {
   return soup;
 }
 
-Triangle_soup read_obj(const std::string& path, const std::string& text) {
+Triangle_soup read_obj(const std::string& path, const std::string& text, const Progress_callback& callback) {
   io_internal::Tokenizer tokens(text, 0, 1, true);
+  Record_poll poll(path, callback);
   Triangle_soup soup;
   std::vector<std::size_t> polygon;
   std::vector<long long> raw;
   std::vector<std::pair<std::vector<long long>, std::size_t>> faces;
+  // Progress: the lines 0-80 % (by bytes), the faces' indices 80-100 %.
   do {
+    poll(0.8 * Record_poll::at(tokens.position(), text.size()));
     if (!tokens.skip_blank_lines()) break;
     std::string_view keyword, token;
     tokens.next_on_line(keyword);
@@ -116,7 +143,9 @@ Triangle_soup read_obj(const std::string& path, const std::string& text) {
       faces.emplace_back(raw, tokens.line());
     }  // vt, vn, g, o, s, usemtl, mtllib, l, p...: not geometry we sample
   } while (tokens.next_line());
-  for (const auto& [indices, line] : faces) {
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const auto& [indices, line] = faces[f];
+    poll(0.8 + 0.2 * double(f) / double(faces.size()));
     polygon.clear();
     for (long long index : indices) {
       if (static_cast<std::size_t>(index) >= soup.vertices.size())
@@ -131,8 +160,9 @@ Triangle_soup read_obj(const std::string& path, const std::string& text) {
   return soup;
 }
 
-Triangle_soup read_stl(const std::string& path, const std::string& bytes) {
+Triangle_soup read_stl(const std::string& path, const std::string& bytes, const Progress_callback& callback) {
   if (bytes.empty()) fail(path, "empty file");
+  Record_poll poll(path, callback);
   Triangle_soup soup;
   // Binary STL: 80-byte header, uint32 count, 50 bytes a triangle. Many binary files also start with
   // "solid", so the size decides.
@@ -144,6 +174,7 @@ Triangle_soup read_stl(const std::string& path, const std::string& bytes) {
       soup.vertices.reserve(3 * std::size_t(n));
       soup.triangles.reserve(n);
       for (std::uint32_t t = 0; t < n; ++t) {
+        poll(Record_poll::at(84 + 50 * std::size_t(t), bytes.size()));
         const char* record = bytes.data() + 84 + 50 * std::size_t(t) + 12;  // skip the stored normal
         for (int v = 0; v < 3; ++v) {
           float xyz[3];
@@ -177,6 +208,7 @@ Triangle_soup read_stl(const std::string& path, const std::string& bytes) {
       tokens.next_line();
       continue;
     }
+    poll(Record_poll::at(tokens.position(), bytes.size()));
     if (token != "facet") fail(path, line_at(tokens.line()) + "expected 'facet', got " + quoted(token));
     tokens.next_line();  // "normal nx ny nz": orientation comes from the vertex order
     expect("outer");
@@ -196,22 +228,31 @@ Triangle_soup read_stl(const std::string& path, const std::string& bytes) {
 
 }  // namespace
 
-Triangle_soup read_triangle_soup(const std::string& path) {
+Triangle_soup read_triangle_soup(const std::string& path, const std::function<bool(double)>& callback) {
   const std::string ext = io_internal::extension(path);
   if (ext != ".off" && ext != ".obj" && ext != ".stl" && ext != ".ply")
     fail(path, "unknown mesh extension '" + ext + "' (expected .off, .obj, .stl or .ply)");
-  return io_internal::parse_triangle_soup(path, ext, io_internal::read_file(path));
+  // Progress: loading 0-30 %, parsing 30-100 %.
+  Progress_callback loading, parsing;
+  if (callback) {
+    loading = [&callback](double f) { return callback(0.3 * f); };
+    parsing = [&callback](double f) { return callback(0.3 + 0.7 * f); };
+  }
+  return io_internal::parse_triangle_soup(path, ext, io_internal::read_file(path, loading), parsing);
 }
 
-Triangle_soup io_internal::parse_triangle_soup(const std::string& path, const std::string& ext, const std::string& bytes) {
+Triangle_soup io_internal::parse_triangle_soup(const std::string& path, const std::string& ext, const std::string& bytes,
+                                               const Progress_callback& callback) {
   if (bytes.empty()) fail(path, "empty file");
-  if (ext == ".off") return read_off(path, bytes);
-  if (ext == ".obj") return read_obj(path, bytes);
-  if (ext == ".stl") return read_stl(path, bytes);
-  io_internal::Ply_data ply = io_internal::parse_ply(path, bytes, true);
+  if (ext == ".off") return read_off(path, bytes, callback);
+  if (ext == ".obj") return read_obj(path, bytes, callback);
+  if (ext == ".stl") return read_stl(path, bytes, callback);
+  io_internal::Ply_data ply = io_internal::parse_ply(path, bytes, true, callback);
   Triangle_soup soup;
   soup.vertices = std::move(ply.cloud.points);
+  Record_poll poll(path, callback);
   for (std::size_t f = 0; f < ply.faces.size(); ++f) {
+    poll(1.0);
     if (ply.faces[f].size() < 3) fail(path, "face " + std::to_string(f) + ": fewer than 3 vertices");
     add_polygon(soup, ply.faces[f]);
   }

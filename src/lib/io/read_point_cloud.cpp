@@ -34,13 +34,14 @@ Oriented_point_cloud read_point_cloud(const std::string& path, const Read_option
                                    part(0.3 * read_end, read_end));
     r.format = ext.substr(1);
   } else if (ext == ".off" || ext == ".obj" || ext == ".stl") {
-    Triangle_soup soup = read_triangle_soup(path);
+    // Progress: the mesh 0-20 %, its sampling 20-100 %.
+    Triangle_soup soup = read_triangle_soup(path, part(0, 0.2));
     Mesh_sampling_options sampling;
     sampling.spacing = options.sample_spacing;
     sampling.spacing_fraction = options.sample_spacing_fraction;
     sampling.seed = options.seed;
     sampling.max_points = options.max_points;
-    sampling.callback = options.callback;
+    sampling.callback = part(0.2, 1.0);
     Mesh_sampling_report sampled;
     try {
       cloud = sample_triangle_soup(soup, sampling, &sampled);

@@ -45,7 +45,9 @@ Pss_samples::Pss_samples(Oriented_point_cloud cloud, const Pss_parameters& param
   if (!(parameters_.rimls_sigma_r >= 0)) throw Parameter_error("rimls_sigma_r: must be positive (or 0 for the default)");
 
   poll(0.0);
-  grid_ = Neighbor_search(cloud_.points);
+  Progress_callback grid_part;
+  if (callback) grid_part = [&callback](double f) { return callback(0.1 * f); };
+  grid_ = Neighbor_search(cloud_.points, 0, grid_part);
   poll(0.1);
   normals_.resize(cloud_.size());
   for (std::size_t s = 0; s < cloud_.size(); ++s) normals_[s] = cloud_.normals[grid_.index_of_slot(s)];

@@ -134,7 +134,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   const std::size_t m = std::max(n, static_cast<std::size_t>(std::ceil(options.oversampling * double(n))));
   r.candidates = m;
 
-  // Progress: candidates 0-10 %, their grid and weights 10-50 %, the elimination 50-100 %.
+  // Progress: candidates 0-10 %, their grid 10-20 %, the weights 20-50 %, the elimination 50-100 %.
   auto poll = [&](double fraction) {
     if (options.callback && !options.callback(fraction)) throw Operation_cancelled("mesh sampling cancelled");
   };
@@ -164,7 +164,9 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   };
   // Cells of the query diameter: a ball query scans few rows of few cells.
   poll(0.1);
-  const internal::Neighbor_search grid(candidates, two_r_max);
+  Progress_callback grid_part;
+  if (options.callback) grid_part = [&](double f) { return options.callback(0.1 + 0.1 * f); };
+  const internal::Neighbor_search grid(candidates, two_r_max, grid_part);
   auto for_each_neighbor = [&](std::size_t i, auto&& f) {
     grid.for_each_in_ball(candidates[i], two_r_max, [&](std::size_t j, double d2) {
       if (j != i && d2 < two_r_max * two_r_max) f(j, std::sqrt(d2));
@@ -172,7 +174,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   };
   std::vector<double> weights(m, 0.0);
   Progress_callback weights_part;
-  if (options.callback) weights_part = [&](double f) { return options.callback(0.1 + 0.4 * f); };
+  if (options.callback) weights_part = [&](double f) { return options.callback(0.2 + 0.3 * f); };
   poll(0.1);
   // Each weight is summed in the grid's (deterministic) order, whatever thread computes it.
   bool completed = internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(

@@ -52,7 +52,9 @@ Pss_samples::Pss_samples(Oriented_point_cloud cloud, const Pss_parameters& param
   normals_.resize(cloud_.size());
   for (std::size_t s = 0; s < cloud_.size(); ++s) normals_[s] = cloud_.normals[grid_.index_of_slot(s)];
   if (!parameters_.per_point_radii) {
-    if (parameters_.scale == 0) parameters_.scale = default_pss_scale(cloud_.points, part(0.1));
+    // The default scale from the surface's own grid (default_pss_scale() builds the same one).
+    if (parameters_.scale == 0)
+      parameters_.scale = default_pss_scale_factor * mean_spacing_on_grid(grid_, 6, default_pss_scale_queries, part(0.1));
     support_ = parameters_.scale;
     if (!(support_ > 0))  // every sample at the same place
       throw Input_error("point set surface: cannot derive a kernel scale (all points coincide); give one");

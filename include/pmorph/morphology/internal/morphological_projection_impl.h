@@ -408,7 +408,12 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
     const Vector3 sample = points_[m.best_sample];
     value = element_.value_at(sample, x);
     c = sample, n = normals_[m.best_sample];
-    const int starts = m.center == sample ? 1 : 2;  // the ball's exact fit is the sample itself
+    // The ball's exact fit is the sample itself, and so is an extra mode. For a ball the steps below start
+    // from the sample and its normal without projecting it first: their first trial is the surface point
+    // at the foot of x on the sample's tangent plane, which is where the projected sample would lead; the
+    // projection cost one PSS projection per polished point, a third of them all (benchmark/README.md, end
+    // to end). Elements touching with a face need the surface's normal at the start (support_face).
+    const int starts = m.center == sample ? (E::is_euclidean_ball ? 0 : 1) : 2;
     const Vector3 start_points[2] = {m.center, sample};
     for (int k = 0; k < starts; ++k) {
       const Surface_projection sp = surface_->project(start_points[k]);
@@ -417,8 +422,15 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
       if (v < value && v >= floor) value = v, c = sp.point, n = sign_ * sp.normal;
     }
   }
-  // B changes at second order with the tangential position for a ball, at first order otherwise.
+  // B changes at second order with the tangential position for a ball, at first order otherwise. (Ten times
+  // larger, the ball's tolerance kept the end-to-end dilation's accuracy but lowered the crease recall of
+  // fandisk's closing in test_closing_opening below its bound.)
   const double step_tolerance = E::is_euclidean_ball ? std::sqrt(2e-4 * element_.scale() * spacing_) : 1e-3 * spacing_;
+  // For a ball a shorter step gains less than the full one (the gain is d^2 (1 - (1 - lambda)^2) / 2s on a
+  // plane): a full step that does not lower B means the surface is no lower there than the current centre
+  // (the PSS lies a little off the samples), and one halving covers the overshoot of a tangent-plane step on
+  // a curved surface. Each halving costs a PSS projection; two thirds of the ball's trials were rejected.
+  const double min_lambda = E::is_euclidean_ball ? 1.0 / 4 : 1.0 / 16;
   double lambda = 1;
   // Where an edge or a face of the element touches the surface, B_c(x) is flat to first order along it:
   // the tangent-plane step (whose support point jumps to a vertex with the sign of the normal's tiny
@@ -436,7 +448,7 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
     Vector3 target = x - ((x - c).dot(nf) / h) * element_.support_point_at(c, nf);
     for (int i = 0; i < k; ++i) target -= (target - c).dot(directions[i]) * directions[i];
     const Vector3 trial = c + lambda * (target - c);
-    if (!(lambda > 1.0 / 16) || (trial - c).squaredNorm() < step_tolerance * step_tolerance) {
+    if (!(lambda > min_lambda) || (trial - c).squaredNorm() < step_tolerance * step_tolerance) {
       if (k == 0) break;
       const Vector3 tilt = n;
       const Free_step r = free_step(x, directions, k, c, n, value);

@@ -589,20 +589,24 @@ struct Fandisk_closing {
   Morphological_samples closed;
 };
 
-Fandisk_closing close_fandisk(const std::string& path) {
-  Fandisk_closing c;
-  c.f = load_fandisk(path);
-  c.s = fandisk_s * c.f.diagonal, c.h = fandisk_h * c.f.diagonal;
-  Morphology_sequence_parameters parameters = sequence_parameters(c.h);
-  parameters.resample_result = true;
-  c.closed = apply(c.f.input, Morphology_operation::closing, c.s, parameters);
+// Computed once and shared by the tests below (the closing is the slow part of each).
+const Fandisk_closing& fandisk_closing(const std::string& path) {
+  static const Fandisk_closing c = [&] {
+    Fandisk_closing r;
+    r.f = load_fandisk(path);
+    r.s = fandisk_s * r.f.diagonal, r.h = fandisk_h * r.f.diagonal;
+    Morphology_sequence_parameters parameters = sequence_parameters(r.h);
+    parameters.resample_result = true;
+    r.closed = apply(r.f.input, Morphology_operation::closing, r.s, parameters);
+    return r;
+  }();
   return c;
 }
 
 // Against the voxel closing: accuracy, and the creases it keeps (recall; precision below).
 TEST(Closing, FandiskKeepsItsCreasesAndMatchesAVoxelReference) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
-  const Fandisk_closing c = close_fandisk(path);
+  const Fandisk_closing& c = fandisk_closing(path);
   const Fandisk& f = c.f;
   const double s = c.s, h = c.h;
   const Morphological_samples& closed = c.closed;
@@ -648,7 +652,7 @@ TEST(Closing, FandiskKeepsItsCreasesAndMatchesAVoxelReference) {
 // puts 0.04 spacing from that edge counted as 4.4 spacings off.
 TEST(Closing, FandiskCreaseSamplesLieOnKeptEdges) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
-  const Fandisk_closing c = close_fandisk(path);
+  const Fandisk_closing& c = fandisk_closing(path);
   const double h = c.h;
   const Morphological_samples& closed = c.closed;
   ASSERT_GT(closed.feature_count, 0u);
@@ -667,60 +671,118 @@ TEST(Closing, FandiskCreaseSamplesLieOnKeptEdges) {
   EXPECT_LE(worst_feature, 0.5 * h);
 }
 
-// Known gap, disabled: relative radius 0.584 (goal 0.65), mean nearest-neighbour ratio 0.806 over 3978
-// samples, 97 below 0.65 (2026-12-13 10:24 UTC, load 12, with Σ's relaxation rounds; before them 0.454 /
-// 0.783, 3925 samples, 196 below). What is left is density, not close pairs: the worst 30 (a run with two
-// rounds) are flat pairs at the Poisson radius (0.97-1.07 spacing apart, 6D distance 1.00-1.10, no Π_1D*
-// sample, 0.5-9.5 spacings from a 10° mesh edge) whose 2-spacing ball holds 4-6 samples of their side.
-// The ratio is about (distance / spacing) · sqrt(0.069 · count), so with the hard 6D radius (0.97 spacing
-// on flat parts) a sample needs 7 neighbours-and-itself in that ball; Σ's output has median 7, p10 6 there, from 25 dense
-// candidates (median; p10 23, no holes in Π_2D): a maximal Poisson-disk set over candidates 0.5 spacing apart
-// is that sparse, and moving samples (the relaxation) evens the gaps but does not add samples. Denser
-// candidates help a little: dense_oversampling 3 (the library default) gives 0.628 / 0.818 (25 below 0.65)
-// at 2.5x the run time, and Σ then finds 1 crease sample in the erosion instead of 11.
+// The smooth parts of the exact closing that lie on the mesh, with their area: mesh points farther than
+// `margin` from every sharp edge where the exact closing keeps the mesh, i.e. an empty ball of radius s
+// touches it there from outside (the ball centred at q + s n is at distance s from the mesh). Σ's density is
+// adaptive by design (Eq. 18: where the element centre moves faster than the point, on the closing's convex
+// fillets, it samples more densely), so a hexagonal radius "for that density" needs parts of one density:
+// the region is split into planar parts (every mesh face within `margin` of the point, in the box of
+// half-side `margin`, has its normal within 5° of the point's), where the centre moves with the point and
+// the density is uniform, and the rest (curved). The area is integrated over stratified points of every face
+// (centroids of an m x m subdivision, each standing for 1/m² of its face); a sample belongs to the part its
+// foot on the mesh belongs to.
+class Closing_smooth_region {
+ public:
+  enum Part { none = 0, planar = 1, curved = 2 };
+  Closing_smooth_region(const Triangle_mesh& mesh, double s, const std::vector<Vector3>& edge_points, double margin,
+                        double step)
+      : mesh_(mesh), tree_(faces(mesh).first, faces(mesh).second, mesh), edges_(edge_points), s_(s), margin_(margin) {
+    tree_.accelerate_distance_queries();
+    for (auto f : mesh.faces()) {
+      std::array<Vector3, 3> v;
+      int k = 0;
+      for (auto u : vertices_around_face(mesh.halfedge(f), mesh)) v[k++] = to_vector(mesh.point(u));
+      const Vector3 e1 = v[1] - v[0], e2 = v[2] - v[0];
+      const double face_area = 0.5 * e1.cross(e2).norm();
+      const double longest = std::max({e1.norm(), e2.norm(), (v[2] - v[1]).norm()});
+      const int m = std::max(1, int(std::ceil(longest / step)));
+      const Vector3 n = normal(f);
+      std::array<int, 3> inside{};
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; i + j < m; ++j) {
+          ++inside[part(v[0] + ((i + 1.0 / 3) * e1 + (j + 1.0 / 3) * e2) / m, n)];
+          if (i + j + 1 < m) ++inside[part(v[0] + ((i + 2.0 / 3) * e1 + (j + 2.0 / 3) * e2) / m, n)];
+        }
+      for (int c = 1; c < 3; ++c) area_[c] += face_area * inside[c] / (double(m) * m);
+    }
+  }
+  double area(Part p) const { return area_[p]; }
+  // The part of the point of the mesh nearest to p (none when farther than max_offset).
+  Part part_of(const Vector3& p, double max_offset) const {
+    const auto foot = tree_.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
+    const Vector3 q = to_vector(foot.first);
+    return (q - p).norm() <= max_offset ? part(q, normal(foot.second)) : none;
+  }
+
+ private:
+  using K = CGAL::Epick;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_face_graph_triangle_primitive<Triangle_mesh>>>;
+  static Vector3 to_vector(const K::Point_3& p) { return Vector3(p.x(), p.y(), p.z()); }
+  Vector3 normal(Triangle_mesh::Face_index f) const {
+    const auto n = CGAL::Polygon_mesh_processing::compute_face_normal(f, mesh_);
+    return Vector3(n.x(), n.y(), n.z());
+  }
+  Part part(const Vector3& q, const Vector3& n) const {
+    if (nearest_distance(edges_, q) < margin_) return none;
+    const Vector3 c = q + s_ * n;
+    if (tree_.squared_distance(K::Point_3(c.x(), c.y(), c.z())) < s_ * s_ * (1 - 1e-9)) return none;
+    const CGAL::Bbox_3 box(q.x() - margin_, q.y() - margin_, q.z() - margin_, q.x() + margin_, q.y() + margin_,
+                           q.z() + margin_);
+    std::vector<Triangle_mesh::Face_index> near;
+    tree_.all_intersected_primitives(box, std::back_inserter(near));
+    for (auto f : near)
+      if (normal(f).dot(n) < std::cos(5 * pi / 180)) return curved;
+    return planar;
+  }
+  const Triangle_mesh& mesh_;
+  Tree tree_;
+  internal::Neighbor_search edges_;
+  double s_, margin_;
+  std::array<double, 3> area_{};
+};
+
+// Blue noise on the smooth parts of the closing (issue 4 §3), measured as the sampler's own tests measure it
+// (Lagae & Dutré 2008): the minimum nearest-neighbour distance of a part's Π_2D* samples over the
+// hexagonal-packing radius sqrt(2 A / (sqrt(3) N)) of their number N on the part's area A, and the mean
+// nearest-neighbour distance over the same radius. Smooth parts: the mesh where the exact closing keeps it,
+// farther than 2 spacings from every sharp edge (> 30°), planar or curved (Closing_smooth_region). The
+// threshold applies to the planar parts, of one density; the curved ones mix densities (reported).
+// Known gap, disabled: planar parts 0.646 (goal 0.65), mean NN ratio 0.809, 2417 samples on 4252 spacing²;
+// curved parts 0.590 / 0.789 (2026-12-13 13:05 UTC, load 12). The earlier figure (0.584 at be42e4c, 0.437 at
+// e565550) came from a per-sample density counted in a ball of 2 spacings (about 7 samples): that estimator
+// reads 0.629 on the cube faces test_morphological_sampler measures at 0.734 by N and A, so it was replaced.
+// What is left is density: 0.57 samples per spacing² on the planar parts where a blue-noise set at the 6D
+// radius (0.97 spacing there) holds about 0.7; the nearest pair is 0.92 spacing apart.
 TEST(Closing, DISABLED_FandiskClosingIsBlueNoiseOnSmoothParts) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
-  const Fandisk_closing c = close_fandisk(path);
+  const Fandisk_closing& c = fandisk_closing(path);
   const double h = c.h;
   const Morphological_samples& closed = c.closed;
   const internal::Neighbor_search all(closed.cloud.points);
-  const std::vector<Crease_edge> edges = sharp_edges(c.f.mesh, 30 * pi / 180);
-  // Blue noise on smooth parts (Π_2D* samples farther than R from the sharp edges): relative radius =
-  // nearest-neighbour distance over the hexagonal packing distance sqrt(2 / (sqrt(3) rho)) of the local
-  // density rho = samples within R over pi R² (the area of a smooth surface within distance R of a point,
-  // exact for a plane and a sphere).
-  const double radius = 2 * h;
   std::vector<Vector3> edge_points;
-  for (const auto& [q, i] : points_on(edges, 0.25 * h)) edge_points.push_back(q);
-  const internal::Neighbor_search near_edges(edge_points);
-  std::vector<std::size_t> ball;
-  double worst_ratio = std::numeric_limits<double>::infinity(), sum_ratio = 0;
-  int flat = 0;
+  for (const auto& [q, i] : points_on(sharp_edges(c.f.mesh, 30 * pi / 180), 0.1 * h)) edge_points.push_back(q);
+  const Closing_smooth_region region(c.f.mesh, c.s, edge_points, 2 * h, 0.25 * h);
+  std::array<std::vector<double>, 3> nn;  // per part
+  std::vector<std::size_t> nearest;
+  std::vector<double> d2;
   for (std::size_t i = closed.feature_count; i < closed.size(); ++i) {
     const Vector3& p = closed.cloud.points[i];
-    if (nearest_distance(near_edges, p) < radius) continue;
-    ball.clear();
-    all.in_ball(p, radius, ball);
-    // Only the samples of p's own sheet (normals within 60°): Σ keeps the two sides of a thin part apart.
-    int same_side = 0;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (std::size_t j : ball) {
-      if (closed.cloud.normals[j].dot(closed.cloud.normals[i]) < 0.5) continue;
-      ++same_side;
-      if (j != i) nearest = std::min(nearest, (closed.cloud.points[j] - p).norm());
-    }
-    if (same_side < 2) continue;
-    const double rho = double(same_side) / (pi * radius * radius);
-    const double hexagonal = std::sqrt(2 / (std::sqrt(3.0) * rho));
-    const double ratio = nearest / hexagonal;
-    worst_ratio = std::min(worst_ratio, ratio);
-    sum_ratio += ratio;
-    ++flat;
+    all.k_nearest(p, 2, nearest, d2);
+    nn[region.part_of(p, 0.5 * h)].push_back(std::sqrt(d2.back()));
   }
-  ASSERT_GT(flat, 50);
-  std::cout << "  blue noise on " << flat << " smooth samples: relative radius " << worst_ratio
-            << ", mean nearest-neighbour ratio " << sum_ratio / flat << '\n';
-  EXPECT_GE(worst_ratio, 0.65);
+  std::array<double, 3> relative_radius{}, mean_ratio{};
+  for (int part : {1, 2}) {
+    const std::vector<double>& d = nn[part];
+    const double area = region.area(Closing_smooth_region::Part(part));
+    const double r_hex = std::sqrt(2 * area / (std::sqrt(3.0) * double(d.size())));
+    relative_radius[part] = *std::min_element(d.begin(), d.end()) / r_hex;
+    mean_ratio[part] = std::accumulate(d.begin(), d.end(), 0.0) / double(d.size()) / r_hex;
+    std::cout << "  blue noise on the " << (part == 1 ? "planar" : "curved") << " smooth parts (" << d.size()
+              << " samples, area " << area / (h * h) << " spacing²): relative radius " << relative_radius[part]
+              << ", mean nearest-neighbour ratio " << mean_ratio[part] << '\n';
+  }
+  ASSERT_GT(nn[1].size(), 1000u);
+  EXPECT_GE(relative_radius[1], 0.65);
 }
 
 // The exact opening of a closed mesh I by a ball of radius s: with E = {x inside I : d(x, I) >= s} the

@@ -6,8 +6,7 @@
 // whose callback starts returning false at 5 %, 30 % and 70 % of that duration and at the k-th call
 // (k = half the calls of the uncancelled run). Per cancelled run: the latency from the first false to the
 // function's return (or throw), and from the requested moment (t = 5 %... of the duration: a SIGINT arrives
-// then) to the return, which adds the wait for the next poll. The worst of each is printed. Operations without
-// a callback (TLDI, collision, rendering) are listed with their duration, which is then their latency.
+// then) to the return, which adds the wait for the next poll. The worst of each is printed.
 // Wall-clock figures include what the scheduler gave to other processes; the CPU columns (process CPU time,
 // all threads) are the work done, the figure to read on a loaded machine.
 // Inputs: a Fibonacci sphere of `points` points with exact normals (written as binary PLY and XYZ, read back
@@ -47,6 +46,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <set>
 #include <string>
@@ -187,7 +187,6 @@ struct Row {
   double duration = 0, max_gap = 0, max_gap_cpu = 0, worst_after_false = 0, worst_after_request = 0, worst_cpu_after_false = 0;
   long calls = 0;
   int cancelled_runs = 0, runs = 0;
-  bool has_callback = true;
 };
 
 bool run_probe(const Operation& op, Probe& probe, double& end, double* cpu_end = nullptr) {
@@ -247,18 +246,6 @@ Row measure(const std::string& name, const std::string& input, const Operation& 
   };
   for (double f : {0.05, 0.3, 0.7}) cancelled_run(f * row.duration, -1);
   if (row.calls >= 2) cancelled_run(-1, row.calls / 2);
-  return row;
-}
-
-Row timed_only(const std::string& name, const std::string& input, const std::function<void()>& f) {
-  Row row;
-  row.name = name;
-  row.input = input;
-  row.has_callback = false;
-  const auto start = Clock::now();
-  f();
-  row.duration = seconds_since(start);
-  std::fprintf(stderr, "%s: %.3f s (no callback)\n", name.c_str(), row.duration);
   return row;
 }
 
@@ -367,26 +354,18 @@ int main(int argc, char** argv) {
   auto np = [&](const Progress_callback& cb) {
     return CGAL::parameters::point_map(Pwn_point_map()).normal_map(Pwn_normal_map()).callback(cb);
   };
-  add("dilate", small_count, [&](const Progress_callback& cb) {
-    std::vector<Pwn> out;
-    return dilate<CGAL::Parallel_if_available_tag>(small_pwn, Ball_element(0.05), std::back_inserter(out), np(cb))
-               .status == Morphology_status::success;
-  });
-  add("erode", small_count, [&](const Progress_callback& cb) {
-    std::vector<Pwn> out;
-    return erode<CGAL::Parallel_if_available_tag>(small_pwn, Ball_element(0.05), std::back_inserter(out), np(cb))
-               .status == Morphology_status::success;
-  });
-  add("close", small_count, [&](const Progress_callback& cb) {
-    std::vector<Pwn> out;
-    return close<CGAL::Parallel_if_available_tag>(small_pwn, Ball_element(0.05), std::back_inserter(out), np(cb))
-               .status == Morphology_status::success;
-  });
-  add("open", small_count, [&](const Progress_callback& cb) {
-    std::vector<Pwn> out;
-    return open<CGAL::Parallel_if_available_tag>(small_pwn, Ball_element(0.05), std::back_inserter(out), np(cb))
-               .status == Morphology_status::success;
-  });
+  // dilate ... open: the same call (input, element, maps) through each public function.
+  auto morphology = [&](const std::string& name, auto operation) {
+    add(name, small_count, [&, operation](const Progress_callback& cb) {
+      std::vector<Pwn> out;
+      return operation(small_pwn, Ball_element(0.05), std::back_inserter(out), np(cb)).status ==
+             Morphology_status::success;
+    });
+  };
+  morphology("dilate", [](const auto&... a) { return dilate<CGAL::Parallel_if_available_tag>(a...); });
+  morphology("erode", [](const auto&... a) { return erode<CGAL::Parallel_if_available_tag>(a...); });
+  morphology("close", [](const auto&... a) { return close<CGAL::Parallel_if_available_tag>(a...); });
+  morphology("open", [](const auto&... a) { return open<CGAL::Parallel_if_available_tag>(a...); });
   add("sequence dilate,erode,dilate", small_count, [&](const Progress_callback& cb) {
     Morphology_sequence_parameters p;
     p.callback = cb;
@@ -396,37 +375,41 @@ int main(int argc, char** argv) {
                                        {Morphology_operation::dilation, Ball_element(0.05)}};
     return apply_morphology_sequence(small, steps, p, out).status == Morphology_status::success;
   });
-  // No callback: their duration is their latency.
+  // The rasterizer's users on the whole sphere, splats of twice the mean spacing.
   Camera camera;
   camera.eye = Vector3(0, 0, 3);
   Splat_cloud splats;
-  if (wanted("build_tldi") || wanted("collide") || wanted("render_points")) {
-    splats.points = sphere.points;
-    splats.radius = 2 * std::sqrt(4 * M_PI / double(n));
-  }
-  if (wanted("build_tldi"))
-    rows.push_back(timed_only("build_tldi", count + ", 1024^2", [&] { build_tldi(splats, camera); }));
-  if (wanted("collide")) {
+  splats.points = sphere.points;
+  splats.radius = 2 * std::sqrt(4 * M_PI / double(n));
+  add("build_tldi", count + ", 1024^2", [&](const Progress_callback& cb) {
+    return build_tldi(splats, camera, std::numeric_limits<std::size_t>::max(), true, nullptr, cb).total_layers() > 0;
+  });
+  add("collide", count + " vs " + count, [&](const Progress_callback& cb) {
     Splat_cloud moved = splats;
     moved.transform = {1, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0};
-    rows.push_back(timed_only("collide", count + " vs " + count, [&] { collide(splats, moved, camera); }));
-  }
-  if (wanted("render_points"))
-    rows.push_back(timed_only("render_points", count + ", 1024^2", [&] {
-      Render_cloud c;
-      c.cloud = &sphere;
-      c.radius = splats.radius;
-      render_points({c}, camera);
-    }));
+    Collision_options options;
+    options.callback = cb;
+    return collide(splats, moved, camera, options).collides;
+  });
+  add("render_points", count + ", 1024^2", [&](const Progress_callback& cb) {
+    Render_cloud c;
+    c.cloud = &sphere;
+    c.radius = splats.radius;
+    Render_options options;
+    options.callback = cb;
+    return !render_points({c}, camera, options).pixels.empty();
+  });
+  add("render_points, estimated radii", count + ", 1024^2", [&](const Progress_callback& cb) {
+    Render_cloud c;
+    c.cloud = &sphere;
+    Render_options options;
+    options.callback = cb;
+    return !render_points({c}, camera, options).pixels.empty();
+  });
 
   std::printf("\n| operation | input | normal duration s | callback calls | max gap between polls ms (CPU ms) | cancelled runs | worst latency after false ms (CPU ms) | worst latency after request ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
-    if (!r.has_callback) {
-      std::printf("| %s | %s | %.3f | no callback | - | - | %.0f (the whole run) | %.0f |\n", r.name.c_str(), r.input.c_str(),
-                  r.duration, 1e3 * r.duration, 1e3 * r.duration);
-      continue;
-    }
     std::printf("| %s | %s | %.3f | %ld | %.1f (%.1f) | %d/%d | %.1f (%.1f) | %.1f |\n", r.name.c_str(), r.input.c_str(),
                 r.duration, r.calls, 1e3 * r.max_gap, 1e3 * r.max_gap_cpu, r.cancelled_runs, r.runs, 1e3 * r.worst_after_false,
                 1e3 * r.worst_cpu_after_false, 1e3 * r.worst_after_request);

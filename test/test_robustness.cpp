@@ -10,12 +10,14 @@
 #include <pmorph/morphology/morphology_sampling.h>
 #include <pmorph/morphology/morphology_sequence.h>
 #include <pmorph/pss/point_set_surface.h>
+#include <pmorph/render/render_points.h>
 #include <pmorph/sampling/mesh_sampling.h>
 #include <pmorph/structuring_element/structuring_element.h>
 
 #include "analytic_surfaces.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Point_set_3.h>
 
 #include <gtest/gtest.h>
 
@@ -26,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -436,6 +439,99 @@ TEST(Cancellation, SurfaceConstructionAndMeshSamplingStop) {
   });
 }
 
+
+// The rasterizer's users (issue 6 §3): build_tldi, collide (the engine form, the rho sweep, the many-cloud
+// form and the CGAL-style entry with its radius estimation) and render_points poll before any work and
+// inside every pass (projection, binning, tiles), and throw Operation_cancelled: nothing is returned.
+// A callback that never refuses changes nothing, and a workspace used by a cancelled build gives the same
+// TLDI afterwards.
+TEST(Cancellation, TldiCollisionAndRenderingStop) {
+  const Oriented_point_cloud cloud = sphere(1, Vector3::Zero(), 40000);
+  Splat_cloud a;
+  a.points = cloud.points;
+  a.radius = 2 * std::sqrt(4 * M_PI / double(cloud.size()));
+  Splat_cloud b = a;
+  b.transform = {1, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0};
+  Camera camera;
+  camera.eye = Vector3(0, 0, 3);
+  camera.width = camera.height = 512;
+  // Cuts: the first poll, inside the projection (0-30 %), the binning (30-40 %), the tiles (40-100 %).
+  const auto cuts = {0.0, 0.1, 0.35, 0.5, 0.9};
+  expect_cancelled("build_tldi", cuts, [&](const Progress_callback& callback) {
+    return build_tldi(a, camera, std::numeric_limits<std::size_t>::max(), true, nullptr, callback);
+  });
+  Collision_options options;
+  expect_cancelled("collide", cuts, [&](const Progress_callback& callback) {
+    options.callback = callback;
+    return collide(a, b, camera, options);
+  });
+  expect_cancelled("collide_for_each_compression", {0.0, 0.5}, [&](const Progress_callback& callback) {
+    options.callback = callback;
+    return collide_for_each_compression(a, b, camera, {0.0, 0.05, 0.2}, options);
+  });
+  expect_cancelled("collide_many", {0.0, 0.5}, [&](const Progress_callback& callback) {
+    options.callback = callback;
+    return collide_many(a, {b, b}, camera, options);
+  });
+  Render_cloud item;
+  item.cloud = &cloud;
+  item.radius = a.radius;
+  Render_options render;
+  expect_cancelled("render_points", cuts, [&](const Progress_callback& callback) {
+    render.callback = callback;
+    return render_points({item}, camera, render);
+  });
+  // Estimated radii: their neighbour grid and queries take the first half of the run.
+  Render_cloud estimated;
+  estimated.cloud = &cloud;
+  expect_cancelled("render_points, estimated radii", {0.0, 0.1, 0.3, 0.7}, [&](const Progress_callback& callback) {
+    render.callback = callback;
+    return render_points({estimated}, camera, render);
+  });
+  CGAL::Point_set_3<K::Point_3> points;
+  for (const Vector3& p : cloud.points) points.insert(K::Point_3(p.x(), p.y(), p.z()));
+  expect_cancelled("build_tldi (point range, estimated radii)", {0.0, 0.2, 0.7}, [&](const Progress_callback& callback) {
+    return build_tldi(points, camera, CGAL::parameters::callback(callback));
+  });
+  expect_cancelled("collide (point ranges, estimated radii)", {0.0, 0.1, 0.3, 0.7}, [&](const Progress_callback& callback) {
+    return collide(points, points, camera, CGAL::parameters::callback(callback));
+  });
+
+  // The polls do not change the answers.
+  int calls = 0;
+  const Progress_callback counting = [&](double) { return ++calls > 0; };
+  Collision_options plain;
+  const Collision_result reference = collide(a, b, camera, plain);
+  ASSERT_TRUE(reference.collides);
+  plain.callback = counting;
+  const Collision_result polled = collide(a, b, camera, plain);
+  EXPECT_GE(calls, 4);  // the start, the end of each pass
+  EXPECT_EQ(polled.colliding_pixels, reference.colliding_pixels);
+  EXPECT_EQ(polled.shared_pixels, reference.shared_pixels);
+  Render_options quiet;
+  const Image picture = render_points({item}, camera, quiet);
+  quiet.callback = counting;
+  const Image polled_picture = render_points({item}, camera, quiet);
+  ASSERT_EQ(polled_picture.pixels.size(), picture.pixels.size());
+  EXPECT_EQ(std::memcmp(polled_picture.pixels.data(), picture.pixels.data(), picture.pixels.size() * sizeof(Rgb)), 0);
+  const Tldi tldi = build_tldi(a, camera);
+  Tldi_workspace workspace;
+  EXPECT_THROW(build_tldi(a, camera, std::numeric_limits<std::size_t>::max(), true, &workspace,
+                          [](double t) { return t < 0.7; }),
+               Operation_cancelled);
+  const Tldi again = build_tldi(a, camera, std::numeric_limits<std::size_t>::max(), true, &workspace, counting);
+  ASSERT_EQ(again.total_layers(), tldi.total_layers());
+  ASSERT_GT(tldi.covered_pixels(), 1000u);
+  EXPECT_EQ(again.covered_pixels(), tldi.covered_pixels());
+  for (int j = 0; j < camera.height; j += 7)
+    for (int i = 0; i < camera.width; i += 7) {
+      ASSERT_EQ(again.number_of_layers(i, j), tldi.number_of_layers(i, j)) << i << ' ' << j;
+      for (std::size_t k = 0; k < tldi.number_of_layers(i, j); ++k) {
+        EXPECT_EQ(again.layer(i, j, k).centre, tldi.layer(i, j, k).centre);
+        EXPECT_EQ(again.layer(i, j, k).half_thickness, tldi.layer(i, j, k).half_thickness);
+      }
+    }
+}
 
 // The sections that used to be polled only before and after (issue 6 §3) now poll inside: a cut at `at`
 // is refused at a poll that comes before `section_end`, the end of the section holding `at`.

@@ -40,6 +40,19 @@ class Robustness_cli : public pmorph_test::Cli_test {
     return "'" + file(name) + "'";
   }
   std::string out(const std::string& name) const { return "'" + file(name) + "'"; }
+  /// Runs `pmorph args`, sending SIGINT every 0.3 s until the process is gone (a signal sent before the
+  /// handler is installed is ignored: background jobs of a script start with SIGINT ignored): status 130,
+  /// and neither `output` nor a temporary file of it in the directory.
+  void expect_interrupted(const std::string& args, const std::string& output) const {
+    std::ofstream(file("run.sh")) << "'" << PMORPH_CLI_PATH << "' " << args << " 2>/dev/null &\n"
+                                  << "pid=$!\nwhile sleep 0.3 && kill -INT $pid 2>/dev/null; do :; done\n"
+                                  << "wait $pid\necho $? > '" << file("status") << "'\n";
+    ASSERT_EQ(std::system(("bash '" + file("run.sh") + "'").c_str()), 0);
+    EXPECT_EQ(std::stoi(slurp(file("status"))), 130) << args;
+    EXPECT_FALSE(fs::exists(file(output))) << args;
+    for (const auto& entry : fs::directory_iterator(dir_))
+      EXPECT_EQ(entry.path().filename().string().find(output), std::string::npos) << entry.path();  // no temporary
+  }
   bool same_bytes(const std::string& a, const std::string& b) const {
     const std::string x = slurp(file(a)), y = slurp(file(b));
     return !x.empty() && x == y;
@@ -157,17 +170,16 @@ TEST_F(Robustness_cli, ErosionThatConsumesTheShapeWritesAnEmptyResult) {
 // SIGINT during a long dilation: status 130, nothing written, no temporary file left.
 TEST_F(Robustness_cli, SigintStopsWithNoOutput) {
   const std::string in = sphere("s.ply", 3000);
-  // SIGINT every 0.3 s until the process is gone (a signal sent before the handler is installed is
-  // ignored: background jobs of a script start with SIGINT ignored); the run alone would take minutes.
-  std::ofstream(file("run.sh")) << "'" << PMORPH_CLI_PATH << "' dilate " << in << " -o " << out("o.ply")
-                                << " --se sphere --size 0.1 --spacing 0.002 --max-points 10000000 2>/dev/null &\n"
-                                << "pid=$!\nwhile sleep 0.3 && kill -INT $pid 2>/dev/null; do :; done\n"
-                                << "wait $pid\necho $? > '" << file("status") << "'\n";
-  ASSERT_EQ(std::system(("bash '" + file("run.sh") + "'").c_str()), 0);
-  EXPECT_EQ(std::stoi(slurp(file("status"))), 130);
-  EXPECT_FALSE(fs::exists(file("o.ply")));
-  for (const auto& entry : fs::directory_iterator(dir_))
-    EXPECT_EQ(entry.path().filename().string().find("o.ply"), std::string::npos) << entry.path();  // no temporary
+  expect_interrupted("dilate " + in + " -o " + out("o.ply") + " --se sphere --size 0.1 --spacing 0.002 --max-points 10000000",
+                     "o.ply");
+}
+
+// SIGINT during a long collision query or rendering (huge splats at a high resolution: minutes of
+// fragments when not interrupted): status 130, no PNG, no temporary file.
+TEST_F(Robustness_cli, SigintStopsCollisionAndRenderingWithNoPng) {
+  const std::string in = sphere("s.ply", 3000);
+  expect_interrupted("collide " + in + " " + in + " --resolution 16384 --radius 5% --png " + out("c.png"), "c.png");
+  expect_interrupted("render " + in + " -o " + out("r.png") + " --resolution 4096 --radius 5%", "r.png");
 }
 
 // Degenerate clouds through dilate: a result or exit status 1 with a message, never a crash or a hang.

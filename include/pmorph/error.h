@@ -21,10 +21,10 @@ class Parameter_error : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// Thrown by the long operations that hand back data rather than a report (read_point_cloud() and
-/// read_point_set(), estimate_and_orient_normals(), sample_triangle_soup(), building a point set surface,
-/// estimate_mean_spacing() with a callback) when their `callback` returned false: the cancelled status of
-/// those functions. Nothing is returned or written. Operations that return a report (sample_morphology(),
+/// Thrown by the long operations that hand back data rather than a report (read_point_cloud/set(), normal
+/// estimation, sample_triangle_soup(), a point set surface, estimate_mean_spacing() with a callback,
+/// build_tldi(), collide() and its variants, render_points(), knn_splat_radii()) when their `callback` said
+/// false: their cancelled status. Nothing is returned or written. Operations with a report (sample_morphology(),
 /// the sequences, dilate() ... open(), project_points()) report `cancelled` (or return false) instead, also
 /// when the cancellation came during their own point set surface construction. The CLI maps it to exit
 /// status 130.

@@ -48,6 +48,11 @@ struct Collision_options {
   bool parallel = true;
   /// Optional buffers reused from one call to the next (see Tldi_workspace); not owned.
   Tldi_workspace* workspace = nullptr;
+  /// Optional progress (fraction done) and cancellation: told before any work, between chunks of points of
+  /// both clouds' projection and binning and between shared tiles of the query (a few ms apart). When it
+  /// returns false the query stops there and throws Operation_cancelled: nothing is returned, since a
+  /// result built from part of the tiles would read as a wrong "no collision".
+  Progress_callback callback;
 };
 
 /// \ingroup PkgPmorphRef
@@ -78,7 +83,8 @@ struct Collision_result {
 /// between consecutive layers"); the pixel stops at its first overlap. Layers are compressed about their
 /// centre by the compression factor before the overlap test. A cloud that is empty or entirely culled
 /// (behind the camera, outside the frustum) collides with nothing: collides = false, no distance.
-/// Throws Parameter_error (camera, compression factor) / Input_error (radii, coordinates).
+/// Throws Parameter_error (camera, compression factor) / Input_error (radii, coordinates), and
+/// Operation_cancelled when options.callback stops it.
 Collision_result collide(const Splat_cloud& a, const Splat_cloud& b, const Camera& camera,
                          const Collision_options& options = Collision_options());
 
@@ -99,8 +105,9 @@ Collision_result collide_many(const Splat_cloud& large, const std::vector<Splat_
 /// CGAL-style entry: `a` and `b` are point ranges of the same type (Point_set_3 needs no map). Named
 /// parameters, applied to both: point_map; radii as in build_tldi (splat_radius | splat_radius_map |
 /// radius_neighbors = 7 / radius_scale = 0.65, splat_scale = 1); compression_factor (0.05),
-/// early_rejection (true), all_colliding_pixels (true), solid (false), stack_surfaces (false). Radii
-/// estimation is not counted in the timings.
+/// early_rejection (true), all_colliding_pixels (true), solid (false), stack_surfaces (false), callback
+/// (CGAL's: `std::function<bool(double)>`, fraction done, both radius estimations included; false stops
+/// the work: Operation_cancelled, nothing returned). Radii estimation is not counted in the timings.
 template <typename ConcurrencyTag = CGAL::Parallel_if_available_tag, typename PointRange,
           typename NP = CGAL::parameters::Default_named_parameters,
           typename = std::enable_if_t<!std::is_same<PointRange, Splat_cloud>::value>>
@@ -115,8 +122,13 @@ Collision_result collide(const PointRange& a, const PointRange& b, const Camera&
   options.solid = choose_parameter(get_parameter(np, internal_np::solid_t{}), false);
   options.stack_surfaces = choose_parameter(get_parameter(np, internal_np::stack_surfaces_t{}), false);
   options.parallel = std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value;
-  return collide(internal::make_splat_cloud<ConcurrencyTag>(a, np), internal::make_splat_cloud<ConcurrencyTag>(b, np),
-                 camera, options);
+  const Progress_callback callback = choose_parameter(get_parameter(np, CGAL::internal_np::callback), Progress_callback());
+  // Progress: the radius estimations (when made) 0-25 % and 25-50 %, the query the rest.
+  const double begin = internal::estimates_radii(np) ? 0.5 : 0.0;
+  const Splat_cloud sa = internal::make_splat_cloud<ConcurrencyTag>(a, np, callback, 0.0, 0.25);
+  const Splat_cloud sb = internal::make_splat_cloud<ConcurrencyTag>(b, np, callback, 0.25, 0.5);
+  options.callback = internal::sub_progress(callback, begin, 1.0);
+  return collide(sa, sb, camera, options);
 }
 
 }  // namespace pmorph

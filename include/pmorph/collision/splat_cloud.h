@@ -4,6 +4,7 @@
 #define PMORPH_COLLISION_SPLAT_CLOUD_H
 
 #include <pmorph/error.h>
+#include <pmorph/internal/sub_progress.h>
 #include <pmorph/named_parameters.h>
 #include <pmorph/point_cloud.h>
 
@@ -43,16 +44,28 @@ struct Splat_cloud {
   void set_transform(const std::array<double, 16>& row_major_4x4);
 };
 
-/// Fills `radii` with knn_splat_radii(points, k, scale) (then multiplied by `splat_scale`).
+/// Fills `radii` with knn_splat_radii(points, k, scale) (then multiplied by `splat_scale`). `callback` as in
+/// knn_splat_radii (Operation_cancelled when it stops the estimation; `radii` is then left unchanged).
 void estimate_radii(Splat_cloud& cloud, unsigned int k = 7, double scale = 0.65, double splat_scale = 1.0,
-                    bool parallel = true);
+                    bool parallel = true, const Progress_callback& callback = {});
 
 namespace internal {
 
 /// Reads the points of any range through its point map (CGAL's helper: Point_set_3 works with no map) and
-/// the radius options of `np` (splat_radius, splat_radius_map, else k-nearest-neighbour estimate).
+/// True when make_splat_cloud estimates the radii from the points (no splat_radius, no splat_radius_map).
+template <typename NP>
+bool estimates_radii(const NP& np) {
+  constexpr bool has_map = !CGAL::parameters::is_default_parameter<NP, internal_np::splat_radius_map_t>::value;
+  return !has_map &&
+         CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::splat_radius_t{}), 0.0) == 0;
+}
+
+/// Reads the points of any range through its point map (CGAL's helper: Point_set_3 works with no map) and
+/// the radius options of `np` (splat_radius, splat_radius_map, else k-nearest-neighbour estimate, which
+/// reports to `callback` as fractions in [begin, end]: Operation_cancelled when it stops).
 template <typename ConcurrencyTag, typename PointRange, typename NP>
-Splat_cloud make_splat_cloud(const PointRange& points, const NP& np) {
+Splat_cloud make_splat_cloud(const PointRange& points, const NP& np, const Progress_callback& callback = {},
+                             double begin = 0, double end = 1) {
   using CGAL::parameters::choose_parameter;
   using CGAL::parameters::get_parameter;
   using Helper = CGAL::Point_set_processing_3_np_helper<PointRange, NP>;
@@ -76,7 +89,8 @@ Splat_cloud make_splat_cloud(const PointRange& points, const NP& np) {
     const unsigned int k = choose_parameter(get_parameter(np, internal_np::radius_neighbors_t{}), 7u);
     const double scale = choose_parameter(get_parameter(np, internal_np::radius_scale_t{}), 0.65);
     if (!cloud.points.empty())
-      estimate_radii(cloud, k, scale, splat_scale, std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value);
+      estimate_radii(cloud, k, scale, splat_scale, std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value,
+                     sub_progress(callback, begin, end));
   }
   return cloud;
 }

@@ -3,6 +3,7 @@
 #define PMORPH_COLLISION_TLDI_H
 
 #include <pmorph/collision/splat_cloud.h>
+#include <pmorph/internal/sub_progress.h>
 #include <pmorph/render/camera.h>
 
 #include <CGAL/tags.h>
@@ -81,7 +82,8 @@ class Tldi {
   /// Peak bytes used while building (rasterizer buffers included).
   std::size_t peak_build_bytes() const { return peak_build_bytes_; }
 
-  friend Tldi build_tldi(const Splat_cloud&, const Camera&, std::size_t, bool, Tldi_workspace*);
+  friend Tldi build_tldi(const Splat_cloud&, const Camera&, std::size_t, bool, Tldi_workspace*,
+                         const Progress_callback&);
 
  private:
   static constexpr std::uint32_t no_tile = std::numeric_limits<std::uint32_t>::max();
@@ -106,23 +108,31 @@ class Tldi {
 
 /// Builds the TLDI of an engine-form cloud: at most `max_layers` layers per pixel (front to back).
 /// Throws Parameter_error for a bad camera, Input_error for bad radii. An empty cloud gives an empty TLDI.
-/// `workspace` (optional) keeps the rasterizer's buffers for the next call.
+/// `workspace` (optional) keeps the rasterizer's buffers for the next call. `callback` (optional) is told
+/// the fraction done before any work, between chunks of points of the projection and binning passes and
+/// between tiles of the layer peeling (a few ms apart); when it returns false the build stops there and
+/// throws Operation_cancelled (nothing is returned; the workspace stays reusable).
 Tldi build_tldi(const Splat_cloud& cloud, const Camera& camera,
                 std::size_t max_layers = std::numeric_limits<std::size_t>::max(), bool parallel = true,
-                Tldi_workspace* workspace = nullptr);
+                Tldi_workspace* workspace = nullptr, const Progress_callback& callback = {});
 
 /// \ingroup PkgPmorphRef
 /// Builds the TLDI of `points` seen by `camera`. Named parameters: point_map (Point_set_3 needs none),
 /// splat_radius | splat_radius_map | (radius_neighbors = 7, radius_scale = 0.65), splat_scale = 1,
-/// number_of_layers (default all).
+/// number_of_layers (default all), callback (CGAL's: `std::function<bool(double)>`, fraction done, the
+/// radius estimation included; false stops the work: Operation_cancelled, nothing returned).
 template <typename ConcurrencyTag = CGAL::Parallel_if_available_tag, typename PointRange,
           typename NP = CGAL::parameters::Default_named_parameters,
           typename = std::enable_if_t<!std::is_same<PointRange, Splat_cloud>::value>>
 Tldi build_tldi(const PointRange& points, const Camera& camera, const NP& np = CGAL::parameters::default_values()) {
-  const Splat_cloud cloud = internal::make_splat_cloud<ConcurrencyTag>(points, np);
+  const Progress_callback callback = CGAL::parameters::choose_parameter(
+      CGAL::parameters::get_parameter(np, CGAL::internal_np::callback), Progress_callback());
+  const Splat_cloud cloud = internal::make_splat_cloud<ConcurrencyTag>(points, np, callback, 0.0, 0.5);
   const std::size_t layers = CGAL::parameters::choose_parameter(
       CGAL::parameters::get_parameter(np, internal_np::number_of_layers_t{}), std::numeric_limits<std::size_t>::max());
-  return build_tldi(cloud, camera, layers, std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value);
+  const double begin = internal::estimates_radii(np) ? 0.5 : 0.0;  // no estimation: the build is the whole run
+  return build_tldi(cloud, camera, layers, std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value, nullptr,
+                    internal::sub_progress(callback, begin, 1.0));
 }
 
 }  // namespace pmorph

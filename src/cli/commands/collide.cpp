@@ -58,8 +58,8 @@ const bool registered = register_command(
          sa.points = a.points;
          sb.points = b.points;
          if (options->radius == "auto") {
-           if (!a.empty()) estimate_radii(sa);
-           if (!b.empty()) estimate_radii(sb);
+           if (!a.empty()) estimate_radii(sa, 7, 0.65, 1.0, true, ctx.progress("radii A"));
+           if (!b.empty()) estimate_radii(sb, 7, 0.65, 1.0, true, ctx.progress("radii B"));
          } else {
            sa.radius = sb.radius = parse_size(options->radius, "--radius").resolve((hi - lo).norm());
          }
@@ -68,6 +68,7 @@ const bool registered = register_command(
          collision.solid = options->solid;
          collision.stack_surfaces = options->stack_surfaces;
          collision.early_rejection = !options->no_early_rejection;
+         collision.callback = ctx.progress("collide");  // SIGINT: Operation_cancelled, exit 130, no PNG
          const Collision_result result = collide(sa, sb, camera, collision);
 
          ctx.report["collision"] = result.collides;
@@ -87,6 +88,7 @@ const bool registered = register_command(
 
          if (!options->png.empty()) {
            Render_options render;
+           render.callback = ctx.progress("render");
            render.highlight_pixels.assign(std::size_t(camera.width) * camera.height, 0);
            for (std::uint32_t p : result.colliding_pixels) render.highlight_pixels[p] = 1;
            std::vector<Render_cloud> items(2);

@@ -51,7 +51,9 @@ const bool registered = register_command(
            if (options->radius != "auto") items[k].radius = parse_size(options->radius, "--radius").resolve((hi - lo).norm());
          }
          const auto start = std::chrono::steady_clock::now();
-         const Image image = render_points(items, camera);
+         Render_options render;
+         render.callback = ctx.progress("render");  // SIGINT: Operation_cancelled, exit 130, no PNG
+         const Image image = render_points(items, camera, render);
          const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
          write_png(options->output, image);
          ctx.report["output"] = options->output;

@@ -2,7 +2,7 @@
 #include "tldi_workspace.h"
 
 #include <pmorph/collision/collide.h>
-#include <pmorph/internal/parallel.h>
+#include <pmorph/internal/sub_progress.h>
 
 #include <algorithm>
 #include <atomic>
@@ -141,11 +141,18 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
 
   // Both clouds projected and counted per tile; only the tiles both touch are binned (the early rejection
   // of whole screen regions: elsewhere no pixel can see both clouds, so no fragment is ever made there).
+  // Progress: projections 0-30 % (A then B), binnings 30-40 %, the query 40-100 %.
+  const Progress_callback& callback = options.callback;
+  auto cancelled = [] { return Operation_cancelled("collide: cancelled"); };
+  if (callback && !callback(0.0)) throw cancelled();
+  const double a_share = a ? 0.5 : 0.0;  // of each pass: a fixed A is not rasterized again
   const auto build_start = std::chrono::steady_clock::now();
   internal::Splat_tiles& fb = ws.b;
-  if (a) ws.a.project(view, {source_of(*a)}, options.parallel);
+  if (a && !ws.a.project(view, {source_of(*a)}, options.parallel, internal::sub_progress(callback, 0.0, 0.3 * a_share)))
+    throw cancelled();
   const internal::Splat_tiles& fa = a ? ws.a : fixed_a->tiles;
-  fb.project(view, b_sources, options.parallel);
+  if (!fb.project(view, b_sources, options.parallel, internal::sub_progress(callback, 0.3 * a_share, 0.3)))
+    throw cancelled();
   const std::size_t tile_count = fa.tile_count();
   ws.active.assign(tile_count, 0);
   std::vector<std::uint32_t> shared_tiles;
@@ -154,8 +161,10 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
       ws.active[t] = 1;
       shared_tiles.push_back(std::uint32_t(t));
     }
-  if (a) ws.a.bin(&ws.active, options.parallel);
-  fb.bin(&ws.active, options.parallel);
+  if (a && !ws.a.bin(&ws.active, options.parallel, internal::sub_progress(callback, 0.3, 0.3 + 0.1 * a_share)))
+    throw cancelled();
+  if (!fb.bin(&ws.active, options.parallel, internal::sub_progress(callback, 0.3 + 0.1 * a_share, 0.4)))
+    throw cancelled();
   const double build_ms = milliseconds_since(build_start);
   const int w = camera.width;
 
@@ -290,10 +299,11 @@ std::vector<Collision_result> collide_parts(const Splat_cloud* a, const internal
         }
     }
   };
-  if (options.parallel)
-    internal::chunked_for<CGAL::Parallel_if_available_tag>(shared_tiles.size(), query_tiles, {}, 1);
-  else
-    internal::chunked_for<CGAL::Sequential_tag>(shared_tiles.size(), query_tiles, {}, 1);
+  const Progress_callback query_progress = internal::sub_progress(callback, 0.4, 1.0);
+  if (!(options.parallel
+            ? internal::chunked_for<CGAL::Parallel_if_available_tag>(shared_tiles.size(), query_tiles, query_progress, 1)
+            : internal::chunked_for<CGAL::Sequential_tag>(shared_tiles.size(), query_tiles, query_progress, 1)))
+    throw cancelled();
   const double query_ms = milliseconds_since(query_start);
 
   std::vector<Collision_result> results;

@@ -342,12 +342,13 @@ Layer_statistics layer_statistics(const Tldi& tldi) {
   return Layer_statistics{covered ? double(tldi.total_layers()) / covered : 0.0, tldi.max_layers()};
 }
 
-double median_build_ms(const Splat_cloud& cloud, const Camera& camera, Tldi* keep = nullptr) {
+double median_build_ms(const Splat_cloud& cloud, const Camera& camera, Tldi* keep = nullptr,
+                       const Progress_callback& callback = {}) {
   std::vector<double> times;
   Tldi_workspace workspace;
   for (int r = 0; r < 3; ++r) {
     const auto start = std::chrono::steady_clock::now();
-    Tldi tldi = build_tldi(cloud, camera, std::numeric_limits<std::size_t>::max(), true, &workspace);
+    Tldi tldi = build_tldi(cloud, camera, std::numeric_limits<std::size_t>::max(), true, &workspace, callback);
     times.push_back(ms_since(start));
     if (keep && r == 0) *keep = std::move(tldi);
   }
@@ -375,7 +376,7 @@ std::vector<char> cached_ground_truth(const Model& m, const std::vector<Pose>& g
             for (std::size_t c = begin; c < end; ++c) truth[c] = ground_truth(m, grid[c]);
           },
           callback, 4))
-    throw Input_error("bench-collision: interrupted");
+    throw Operation_cancelled("bench-collision: interrupted");
   std::ofstream out(path);
   for (char c : truth) out << (c ? '1' : '0');
   out << '\n';
@@ -409,7 +410,7 @@ std::vector<char> tldi_answers(const Splat_cloud& a, const Splat_cloud& b0, cons
             }
           },
           callback, 8))
-    throw Input_error("bench-collision: interrupted");
+    throw Operation_cancelled("bench-collision: interrupted");
   return answers;
 }
 
@@ -597,7 +598,7 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
   auto progress = [&](double work) {
     done += work;
     if (options.callback && !options.callback(std::min(1.0, done / total_work)))
-      throw Input_error("bench-collision: interrupted");
+      throw Operation_cancelled("bench-collision: interrupted");
   };
   // The callback of a parallel stage worth `work` units (called from one worker at a time).
   auto stage = [&](double work) -> Progress_callback {
@@ -608,6 +609,12 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       return options.callback(std::min(1.0, (start + f * work) / total_work));
     };
   };
+  // What the single long calls (radius estimation, TLDI builds, timed frames) poll: the callback told the
+  // fraction done so far, so that an interruption is honoured inside them too (a few ms per poll).
+  const Progress_callback still = options.callback ? Progress_callback([&](double) {
+    return options.callback(std::min(1.0, done / total_work));
+  }) : Progress_callback();
+  collision.callback = still;
 
   out << "## Collision benchmark (Radwan et al. 2014, Sec. 7)\n\n"
       << "Resolution " << options.resolution << "^2, camera (0,0,4) fov 90 near 1 far 6, " << options.distances
@@ -878,9 +885,9 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
     for (std::size_t n : options.scaling_sizes) {
       Splat_cloud a;
       a.points = sample_uniform(first.triangles, n, options.seed + n);
-      estimate_radii(a);
+      estimate_radii(a, 7, 0.65, 1.0, true, still);
       Tldi tldi;
-      const double build = median_build_ms(a, camera, &tldi);
+      const double build = median_build_ms(a, camera, &tldi, still);
       const Layer_statistics ls = layer_statistics(tldi);
       double frame_ms[2] = {0, 0}, kd_ms[2] = {0, 0};
       std::size_t peak = 0;

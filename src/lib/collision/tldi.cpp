@@ -1,7 +1,7 @@
 #include "tldi_workspace.h"
 
 #include <pmorph/collision/tldi.h>
-#include <pmorph/internal/parallel.h>
+#include <pmorph/internal/sub_progress.h>
 #include <pmorph/render/splat_radii.h>
 
 #include <algorithm>
@@ -31,8 +31,9 @@ void Splat_cloud::set_transform(const std::array<double, 16>& m) {
   std::copy(m.begin(), m.begin() + 12, transform.begin());
 }
 
-void estimate_radii(Splat_cloud& cloud, unsigned int k, double scale, double splat_scale, bool parallel) {
-  cloud.radii = knn_splat_radii(cloud.points, k, scale, parallel);
+void estimate_radii(Splat_cloud& cloud, unsigned int k, double scale, double splat_scale, bool parallel,
+                    const Progress_callback& callback) {
+  cloud.radii = knn_splat_radii(cloud.points, k, scale, parallel, callback);
   if (splat_scale != 1.0)
     for (double& r : cloud.radii) r *= splat_scale;
 }
@@ -44,10 +45,12 @@ Tldi_workspace& Tldi_workspace::operator=(Tldi_workspace&&) noexcept = default;
 std::size_t Tldi_workspace::memory_bytes() const { return impl_->memory_bytes(); }
 
 Tldi build_tldi(const Splat_cloud& cloud, const Camera& camera, std::size_t max_layers, bool parallel,
-                Tldi_workspace* workspace) {
+                Tldi_workspace* workspace, const Progress_callback& callback) {
   static_assert(Tldi::tile_size == internal::splat_tile_size, "a Tldi stores the rasterizer's tiles");
   const Camera_view view(camera);
   cloud.validate("build_tldi");
+  auto cancelled = [] { return Operation_cancelled("build_tldi: cancelled"); };
+  if (callback && !callback(0.0)) throw cancelled();
   Tldi_workspace local_workspace;
   internal::Tldi_workspace_impl& ws = (workspace ? *workspace : local_workspace).impl();
   internal::Splat_source source;
@@ -56,8 +59,10 @@ Tldi build_tldi(const Splat_cloud& cloud, const Camera& camera, std::size_t max_
   source.radius = cloud.radius;
   source.transform = cloud.transform.data();
   internal::Splat_tiles& tiles = ws.a;
-  tiles.project(view, {source}, parallel);
-  tiles.bin(nullptr, parallel);
+  // Progress: projection 0-30 %, binning 30-40 %, the tiles' layers 40-100 % (the concatenation after
+  // them is a copy of the layers: a few ms at 10^6 points).
+  if (!tiles.project(view, {source}, parallel, internal::sub_progress(callback, 0.0, 0.3))) throw cancelled();
+  if (!tiles.bin(nullptr, parallel, internal::sub_progress(callback, 0.3, 0.4))) throw cancelled();
 
   // Tiles are peeled in parallel into their own buffers (each writes only its slots), then concatenated
   // in tile order: deterministic.
@@ -90,10 +95,10 @@ Tldi build_tldi(const Splat_cloud& cloud, const Camera& camera, std::size_t max_
       if (layers.empty()) counts.clear();
     }
   };
-  if (parallel)
-    internal::chunked_for<CGAL::Parallel_if_available_tag>(tile_count, peel_tiles, {}, 1);
-  else
-    internal::chunked_for<CGAL::Sequential_tag>(tile_count, peel_tiles, {}, 1);
+  const Progress_callback peeling = internal::sub_progress(callback, 0.4, 1.0);
+  if (!(parallel ? internal::chunked_for<CGAL::Parallel_if_available_tag>(tile_count, peel_tiles, peeling, 1)
+                 : internal::chunked_for<CGAL::Sequential_tag>(tile_count, peel_tiles, peeling, 1)))
+    throw cancelled();
 
   Tldi tldi;
   tldi.camera_ = camera;

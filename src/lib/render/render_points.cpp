@@ -1,7 +1,7 @@
 #include "splat_rasterizer.h"
 
 #include <pmorph/error.h>
-#include <pmorph/internal/parallel.h>
+#include <pmorph/internal/sub_progress.h>
 #include <pmorph/render/render_points.h>
 #include <pmorph/render/splat_radii.h>
 
@@ -17,6 +17,17 @@ Image render_points(const std::vector<Render_cloud>& clouds, const Camera& camer
   if (!options.highlight_pixels.empty() && options.highlight_pixels.size() != pixels)
     throw Parameter_error("highlight_pixels: expected " + std::to_string(pixels) + " entries, got " +
                           std::to_string(options.highlight_pixels.size()));
+  auto cancelled = [] { return Operation_cancelled("render_points: cancelled"); };
+  const Progress_callback& callback = options.callback;
+  if (callback && !callback(0.0)) throw cancelled();
+  // Progress: the radius estimations (when made) take the first half, shared by the clouds in proportion
+  // of their points; the projection, binning and shading 0-30-40-100 % of the rest.
+  std::size_t estimated_points = 0;
+  for (const Render_cloud& rc : clouds)
+    if (rc.cloud && rc.radii.empty() && !(rc.radius > 0)) estimated_points += rc.cloud->size();
+  const double raster_begin = estimated_points > 0 ? 0.5 : 0.0;
+  auto raster = [&](double f) { return raster_begin + f * (1 - raster_begin); };
+  std::size_t estimated_so_far = 0;
   // Radii first (estimated where not given), then one rasterization of everything.
   std::vector<std::vector<double>> estimated(clouds.size());
   std::vector<internal::Splat_source> sources;
@@ -38,7 +49,11 @@ Image render_points(const std::vector<Render_cloud>& clouds, const Camera& camer
     } else if (rc.radius > 0) {
       src.radius = rc.radius;
     } else if (n > 7) {
-      estimated[c] = knn_splat_radii(rc.cloud->points, 7, 0.65, options.parallel);
+      const double begin = raster_begin * double(estimated_so_far) / double(estimated_points);
+      estimated_so_far += n;
+      const double end = raster_begin * double(estimated_so_far) / double(estimated_points);
+      estimated[c] = knn_splat_radii(rc.cloud->points, 7, 0.65, options.parallel,
+                                     internal::sub_progress(callback, begin, end));
       src.radii = &estimated[c];
     } else {
       throw Input_error("render_points: cloud " + std::to_string(c) + " has too few points (" + std::to_string(n) +
@@ -48,8 +63,10 @@ Image render_points(const std::vector<Render_cloud>& clouds, const Camera& camer
     base.push_back(base.back() + n);
   }
   internal::Splat_tiles tiles;
-  tiles.project(view, sources, options.parallel);
-  tiles.bin(nullptr, options.parallel);
+  if (!tiles.project(view, sources, options.parallel, internal::sub_progress(callback, raster(0), raster(0.3))))
+    throw cancelled();
+  if (!tiles.bin(nullptr, options.parallel, internal::sub_progress(callback, raster(0.3), raster(0.4))))
+    throw cancelled();
 
   // A headlight slightly above and to the left of the eye, so flat faces facing the camera are not all equal.
   const Vector3 light = (-view.forward() + 0.35 * view.up() - 0.25 * view.right()).normalized();
@@ -105,10 +122,11 @@ Image render_points(const std::vector<Render_cloud>& clouds, const Camera& camer
         for (int i = fragments.x0; i < fragments.x1; ++i) shade_pixel(fragments, i, j);
     }
   };
-  if (options.parallel)
-    internal::chunked_for<CGAL::Parallel_if_available_tag>(tiles.tile_count(), shade_tiles, {}, 4);
-  else
-    internal::chunked_for<CGAL::Sequential_tag>(tiles.tile_count(), shade_tiles, {}, 4);
+  const Progress_callback shading = internal::sub_progress(callback, raster(0.4), 1.0);
+  if (!(options.parallel
+            ? internal::chunked_for<CGAL::Parallel_if_available_tag>(tiles.tile_count(), shade_tiles, shading, 4)
+            : internal::chunked_for<CGAL::Sequential_tag>(tiles.tile_count(), shade_tiles, shading, 4)))
+    throw cancelled();
   return image;
 }
 

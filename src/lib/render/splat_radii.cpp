@@ -1,5 +1,5 @@
 #include <pmorph/error.h>
-#include <pmorph/internal/parallel.h>
+#include <pmorph/internal/sub_progress.h>
 #include <pmorph/render/splat_radii.h>
 
 #include <pmorph/internal/neighbor_search.h>
@@ -9,7 +9,8 @@
 
 namespace pmorph {
 
-std::vector<double> knn_splat_radii(const std::vector<Vector3>& points, unsigned int k, double scale, bool parallel) {
+std::vector<double> knn_splat_radii(const std::vector<Vector3>& points, unsigned int k, double scale, bool parallel,
+                                    const Progress_callback& callback) {
   if (k == 0) throw Parameter_error("k: the number of neighbours must be positive");
   if (!(scale > 0) || !std::isfinite(scale)) throw Parameter_error("radius scale: must be positive");
   if (points.size() <= k)
@@ -20,7 +21,9 @@ std::vector<double> knn_splat_radii(const std::vector<Vector3>& points, unsigned
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
       throw Input_error("splat radii: point " + std::to_string(i) + " has a non-finite coordinate");
   }
-  const internal::Neighbor_search search(points);
+  if (callback && !callback(0.0)) throw Operation_cancelled("splat radii: cancelled");
+  // The grid is about a third of the work, the k nearest of every point the rest.
+  const internal::Neighbor_search search(points, 0, internal::sub_progress(callback, 0.0, 0.3));
   std::vector<double> radii(points.size(), 0.0);
   auto body = [&](std::size_t b, std::size_t e) {
     std::vector<std::size_t> indices;
@@ -30,10 +33,10 @@ std::vector<double> knn_splat_radii(const std::vector<Vector3>& points, unsigned
       radii[i] = scale * std::sqrt(squared.back());
     }
   };
-  if (parallel)
-    internal::chunked_for<CGAL::Parallel_if_available_tag>(points.size(), body);
-  else
-    internal::chunked_for<CGAL::Sequential_tag>(points.size(), body);
+  const Progress_callback queries = internal::sub_progress(callback, 0.3, 1.0);
+  const bool done = parallel ? internal::chunked_for<CGAL::Parallel_if_available_tag>(points.size(), body, queries)
+                             : internal::chunked_for<CGAL::Sequential_tag>(points.size(), body, queries);
+  if (!done) throw Operation_cancelled("splat radii: cancelled");
   double sum = 0;
   std::size_t positive = 0;
   for (double r : radii)

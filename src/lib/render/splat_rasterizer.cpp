@@ -105,16 +105,15 @@ void for_each_covered_pixel(const Splat_footprint& f, int x0, int y0, int x1, in
 }
 
 template <typename Body>
-void loop(bool parallel, std::size_t n, std::size_t chunk, Body&& body) {
-  if (parallel)
-    chunked_for<CGAL::Parallel_if_available_tag>(n, body, {}, chunk);
-  else
-    chunked_for<CGAL::Sequential_tag>(n, body, {}, chunk);
+bool loop(bool parallel, std::size_t n, std::size_t chunk, Body&& body, const Progress_callback& callback) {
+  if (parallel) return chunked_for<CGAL::Parallel_if_available_tag>(n, body, callback, chunk);
+  return chunked_for<CGAL::Sequential_tag>(n, body, callback, chunk);
 }
 
 }  // namespace
 
-void Splat_tiles::project(const Camera_view& view, const std::vector<Splat_source>& sources, bool parallel) {
+bool Splat_tiles::project(const Camera_view& view, const std::vector<Splat_source>& sources, bool parallel,
+                          const Progress_callback& callback) {
   view_ = view;
   sources_ = sources;
   width_ = view.camera().width;
@@ -142,7 +141,7 @@ void Splat_tiles::project(const Camera_view& view, const std::vector<Splat_sourc
   chunk_drawn_.assign(chunks_, 0);
   // Pass 1, every point: cull, project, and the tiles its disc may touch (stage 1 of the footprint only;
   // the full footprint is made in `fragments` for the tiles that are read).
-  loop(parallel, total, chunk_, [&](std::size_t b, std::size_t e) {
+  const bool done = loop(parallel, total, chunk_, [&](std::size_t b, std::size_t e) {
     const std::size_t c = b / chunk_;
     std::uint32_t* counts = chunk_counts_.data() + c * tiles;
     std::uint32_t drawn = 0;
@@ -168,15 +167,17 @@ void Splat_tiles::project(const Camera_view& view, const std::vector<Splat_sourc
         for (int tx = range.tx0; tx <= range.tx1; ++tx) ++counts[std::size_t(ty) * tiles_x_ + tx];
     }
     chunk_drawn_[c] = drawn;
-  });
+  }, callback);
+  if (!done) return false;
   points_drawn_ = 0;
   for (std::uint32_t d : chunk_drawn_) points_drawn_ += d;
   tile_touches_.assign(tiles, 0);
   for (std::size_t c = 0; c < chunks_; ++c)
     for (std::size_t t = 0; t < tiles; ++t) tile_touches_[t] += chunk_counts_[c * tiles + t];
+  return true;
 }
 
-void Splat_tiles::bin(const std::vector<char>* active, bool parallel) {
+bool Splat_tiles::bin(const std::vector<char>* active, bool parallel, const Progress_callback& callback) {
   const std::size_t tiles = tile_touches_.size();
   // Prefix sums tile-major, chunk-minor: a tile's points end up in index order. The per-chunk counters
   // become the chunks' write cursors (zero for inactive tiles: nothing is written there).
@@ -200,7 +201,7 @@ void Splat_tiles::bin(const std::vector<char>* active, bool parallel) {
   entries_.resize(running);
   // Pass 2: the entries of the points reaching an active tile (their full footprints are made per tile, in
   // `fragments`, only for the tiles a query actually reads).
-  loop(parallel, ranges_.size(), chunk_, [&](std::size_t b, std::size_t e) {
+  return loop(parallel, ranges_.size(), chunk_, [&](std::size_t b, std::size_t e) {
     const std::size_t c = b / chunk_;
     std::uint32_t* cursor = chunk_counts_.data() + c * tiles;
     if (!chunk_active_[c]) return;  // none of its points reaches an active tile
@@ -212,7 +213,7 @@ void Splat_tiles::bin(const std::vector<char>* active, bool parallel) {
           if (tile_touches_[t]) entries_[tile_begin_[t] + cursor[t]++] = std::uint32_t(g);
         }
     }
-  });
+  }, callback);
 }
 
 void Splat_tiles::fragments(std::size_t t, Tile_fragments& out) const {

@@ -15,6 +15,7 @@
 #ifndef PMORPH_SRC_RENDER_SPLAT_RASTERIZER_H
 #define PMORPH_SRC_RENDER_SPLAT_RASTERIZER_H
 
+#include <pmorph/internal/parallel.h>
 #include <pmorph/render/camera.h>
 
 #include <cstdint>
@@ -81,11 +82,13 @@ class Splat_tiles {
  public:
   Splat_tiles() : view_(Camera()) {}
   /// Pass 1: every point of the sources projected, and per tile the number of points whose disc may touch
-  /// it. The sources must stay alive until the last call of `bin`.
-  void project(const Camera_view& view, const std::vector<Splat_source>& sources, bool parallel);
+  /// it. The sources must stay alive until the last call of `bin`. `callback` is polled between chunks of
+  /// points (1/32 of them, at least 16384); false when it asked to stop (the tiles are then unusable).
+  bool project(const Camera_view& view, const std::vector<Splat_source>& sources, bool parallel,
+               const Progress_callback& callback = {});
   /// Pass 2 (once per project): the points reaching a tile t with active[t] != 0 (every touched tile when
-  /// `active` is null), binned into those tiles.
-  void bin(const std::vector<char>* active, bool parallel);
+  /// `active` is null), binned into those tiles. Polled as `project`; false when cancelled.
+  bool bin(const std::vector<char>* active, bool parallel, const Progress_callback& callback = {});
   /// Pass 3, on demand: the full footprints of tile t's points and its fragment lists; `out` is reused.
   void fragments(std::size_t t, Tile_fragments& out) const;
 

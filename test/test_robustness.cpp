@@ -4,12 +4,14 @@
 // documented exception or status; cancellation leaves nothing behind.
 #include <pmorph/collision/collide.h>
 #include <pmorph/internal/neighbor_search.h>
+#include <pmorph/internal/spatial_order.h>
 #include <pmorph/io/read_point_cloud.h>
 #include <pmorph/io/read_triangle_mesh.h>
 #include <pmorph/morphology/dilate.h>
 #include <pmorph/morphology/morphology_sampling.h>
 #include <pmorph/morphology/morphology_sequence.h>
 #include <pmorph/pss/point_set_surface.h>
+#include <pmorph/pss/project_points.h>
 #include <pmorph/render/render_points.h>
 #include <pmorph/sampling/mesh_sampling.h>
 #include <pmorph/structuring_element/structuring_element.h>
@@ -35,6 +37,7 @@
 #include <iostream>
 #include <limits>
 #include <mutex>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -393,6 +396,67 @@ TEST(Cancellation, ReadingStopsWhileLoadingParsingAndEstimatingNormals) {
   EXPECT_FALSE(unchanged.has_normals());  // untouched by the cancelled estimation
   std::filesystem::remove(large);
   std::filesystem::remove(small);
+}
+
+// The space-filling-curve order of a query batch is sorted in polled blocks and merges: it is still the
+// Morton order (keys recomputed here bit by bit, ties by index), it stops at the refused poll, and
+// project_points turns a refusal before or inside it into `false` with nothing written.
+TEST(Cancellation, SpatialOrderPollsAndKeepsTheMortonOrder) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Vector3> points(300000);
+  for (Vector3& p : points) p = Vector3(u(rng), u(rng), u(rng));
+  for (std::size_t i = 0; i < 1000; ++i) points[2 * i + 1] = points[2 * i];  // equal keys: ties by index
+  const double cell = 0.01;
+  auto morton = [&](const Vector3& p) {
+    std::uint64_t key = 0;
+    for (int a = 0; a < 3; ++a) {
+      const auto c = std::uint64_t(std::floor(p[a] * (1 / cell)));
+      for (int bit = 0; bit < 21; ++bit) key |= ((c >> bit) & 1u) << (3 * bit + a);
+    }
+    return key;
+  };
+  Vector3 lo = points[0];
+  for (const Vector3& p : points) lo = lo.cwiseMin(p);
+  int calls = 0;
+  std::vector<std::size_t> order;
+  ASSERT_TRUE(internal::spatial_order(points, cell, [&](double) { return ++calls > 0; }, order));
+  EXPECT_GE(calls, 10);  // the keys, 5 blocks, 3 merge levels
+  ASSERT_EQ(order.size(), points.size());
+  std::vector<char> seen(points.size(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    ASSERT_LT(order[k], points.size());
+    ASSERT_FALSE(seen[order[k]]) << k;
+    seen[order[k]] = 1;
+    if (k == 0) continue;
+    const std::uint64_t a = morton(points[order[k - 1]] - lo), b = morton(points[order[k]] - lo);
+    ASSERT_TRUE(a < b || (a == b && order[k - 1] < order[k])) << k;
+  }
+  EXPECT_EQ(order, internal::spatial_order(points, cell));
+  for (int k : {1, calls / 2, calls}) {
+    int seen_calls = 0;
+    std::vector<std::size_t> cut;
+    EXPECT_FALSE(internal::spatial_order(points, cell, [&](double) { return ++seen_calls < k; }, cut)) << k;
+    EXPECT_EQ(seen_calls, k);
+  }
+
+  const Oriented_point_cloud cloud = sphere(1, Vector3::Zero(), 2000);
+  const auto surface = make_point_set_surface(Surface_kind::apss, cloud, Pss_parameters());
+  std::vector<Vector3> queries(200000);
+  for (Vector3& q : queries) q = Vector3(u(rng), u(rng), u(rng)) * 2 - Vector3::Ones();
+  for (double stop_at : {0.0, 0.02}) {  // the first poll; inside the sort (0-5 %)
+    std::vector<Surface_projection> out;
+    double refused = -1;
+    EXPECT_FALSE(project_points<CGAL::Sequential_tag>(queries, *surface, std::back_inserter(out),
+                                                      CGAL::parameters::callback(std::function<bool(double)>([&](double t) {
+                                                        if (t < stop_at) return true;
+                                                        if (refused < 0) refused = t;
+                                                        return false;
+                                                      }))));
+    EXPECT_TRUE(out.empty());
+    EXPECT_GE(refused, stop_at);
+    EXPECT_LT(refused, 0.05) << "no poll inside the sort";
+  }
 }
 
 // Point set surfaces: the grid, the default scale's neighbour search, the per-point radii; the functions

@@ -5,6 +5,7 @@
 #include <pmorph/error.h>
 #include <pmorph/internal/parallel.h>
 #include <pmorph/internal/spatial_order.h>
+#include <pmorph/internal/sub_progress.h>
 #include <pmorph/named_parameters.h>
 #include <pmorph/pss/point_set_surface.h>
 
@@ -94,12 +95,17 @@ bool project_points(const PointRange& points, const Point_set_surface& surface, 
   using CGAL::parameters::get_parameter;
   const Progress_callback callback =
       choose_parameter(get_parameter(np, CGAL::internal_np::callback), Progress_callback());
+  if (callback && !callback(0.0)) return false;
   const std::vector<Vector3> queries = internal::positions_from_range(points, np);
+  // Processed along a space-filling curve (cache friendly), each result written to its query's slot. The
+  // curve's sort (~100 ms at 10^6 points) polls: 0-5 % of the progress.
+  std::vector<std::size_t> order;
+  if (!internal::spatial_order(queries, surface.support(), internal::sub_progress(callback, 0.0, 0.05), order))
+    return false;
   std::vector<Surface_projection> result(queries.size());
-  // Processed along a space-filling curve (cache friendly), each result written to its query's slot.
-  const std::vector<std::size_t> order = internal::spatial_order(queries, surface.support());
   const bool done = internal::parallel_for_each_index<ConcurrencyTag>(
-      queries.size(), [&](std::size_t k) { result[order[k]] = surface.project(queries[order[k]]); }, callback);
+      queries.size(), [&](std::size_t k) { result[order[k]] = surface.project(queries[order[k]]); },
+      internal::sub_progress(callback, 0.05, 1.0));
   if (!done) return false;
   std::copy(result.begin(), result.end(), out);
   return true;

@@ -30,9 +30,16 @@ double unit_random(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-5
 /// A binary max-heap over candidate indices whose keys (weights) can decrease.
 class Max_heap {
  public:
-  explicit Max_heap(const std::vector<double>& weights) : weights_(weights), heap_(weights.size()), position_(weights.size()) {
+  /// Heapifies the weights, calling `poll()` every `candidates_between_polls` sift-downs (the heap of 10^7
+  /// candidates takes ~0.3 s).
+  template <typename Poll>
+  Max_heap(const std::vector<double>& weights, Poll&& poll)
+      : weights_(weights), heap_(weights.size()), position_(weights.size()) {
     for (std::size_t i = 0; i < heap_.size(); ++i) heap_[i] = position_[i] = i;
-    for (std::size_t i = heap_.size() / 2; i-- > 0;) sift_down(i);
+    for (std::size_t i = heap_.size() / 2; i-- > 0;) {
+      if (i % candidates_between_polls == 0) poll();
+      sift_down(i);
+    }
   }
   std::size_t top() const { return heap_.front(); }
   void pop() {
@@ -80,6 +87,12 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   if (options.spacing == 0 && !(options.spacing_fraction > 0 && std::isfinite(options.spacing_fraction)))
     throw Parameter_error("spacing_fraction: must be positive, got " + std::to_string(options.spacing_fraction));
 
+  // Progress: candidates 0-10 %, their grid 10-20 %, the weights 20-50 %, the elimination 50-100 % (the
+  // triangles' areas and the heap's construction, polled too, report the fraction where they start).
+  auto poll = [&](double fraction) {
+    if (options.callback && !options.callback(fraction)) throw Operation_cancelled("mesh sampling cancelled");
+  };
+  poll(0);
   // Triangle areas, normals and the bounding box of the used vertices.
   const std::size_t nt = soup.triangles.size();
   std::vector<double> cumulative(nt);
@@ -87,6 +100,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   Vector3 lo = Vector3::Constant(HUGE_VAL), hi = Vector3::Constant(-HUGE_VAL);
   double area = 0;
   for (std::size_t t = 0; t < nt; ++t) {
+    if (t % candidates_between_polls == 0 && t > 0) poll(0);
     const auto& tri = soup.triangles[t];
     for (std::size_t v : tri) {
       if (v >= soup.vertices.size())
@@ -134,10 +148,6 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   const std::size_t m = std::max(n, static_cast<std::size_t>(std::ceil(options.oversampling * double(n))));
   r.candidates = m;
 
-  // Progress: candidates 0-10 %, their grid 10-20 %, the weights 20-50 %, the elimination 50-100 %.
-  auto poll = [&](double fraction) {
-    if (options.callback && !options.callback(fraction)) throw Operation_cancelled("mesh sampling cancelled");
-  };
   // 1. Candidates, uniform by area.
   std::mt19937_64 rng(options.seed);
   std::vector<Vector3> candidates(m);
@@ -182,7 +192,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   if (!completed) throw Operation_cancelled("mesh sampling cancelled");
 
   std::vector<char> alive(m, 1);
-  Max_heap heap(weights);
+  Max_heap heap(weights, [&] { poll(0.5); });
   for (std::size_t removed = 0, to_remove = m - n; removed < to_remove; ++removed) {
     std::size_t i = heap.top();
     heap.pop();
@@ -192,7 +202,9 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
       weights[j] -= weight(d);
       heap.decreased(j);
     });
-    if (removed % 4096 == 0) poll(0.5 + 0.5 * double(removed) / double(to_remove));
+    // Every 1024 removals: up to ~20 us of CPU each early on, when the heaviest candidates have the most
+    // neighbours (4096 gave gaps of 84 ms CPU at 200k samples).
+    if (removed % 1024 == 0) poll(0.5 + 0.5 * double(removed) / double(to_remove));
   }
 
   Oriented_point_cloud cloud;

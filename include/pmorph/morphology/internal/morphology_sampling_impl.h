@@ -5,6 +5,7 @@
 #include <pmorph/error.h>
 #include <pmorph/internal/parallel.h>
 #include <pmorph/internal/spatial_order.h>
+#include <pmorph/internal/sub_progress.h>
 #include <pmorph/morphology/internal/poisson_disk.h>
 
 #include <CGAL/tags.h>
@@ -67,7 +68,8 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     // depend on the order): the starts come in the input's order, random for a Poisson-disk sampling of a
     // mesh, and the projection's nearest-sample and surface queries run several times faster on a coherent
     // batch (benchmark/README.md, end to end).
-    const std::vector<std::size_t> order = internal::spatial_order(starts, h);
+    std::vector<std::size_t> order;  // its sort polls too (~100 ms at 10^6 starts), reporting p0
+    if (!internal::spatial_order(starts, h, internal::sub_progress(callback, 0.0, 0.0), order)) return false;
     auto body = [&](std::size_t b, std::size_t e) {
       for (std::size_t k = b; k < e; ++k) results[order[k]] = projector.project_converged(starts[order[k]]);
     };
@@ -86,15 +88,23 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
 
   internal::Poisson_disk_grid accepted(h);
   std::vector<std::size_t> front;
-  auto accept_results = [&]() {
+  // The serial selections poll every 16384 points (~2 ms), reporting `fraction`; false: cancelled.
+  constexpr std::size_t between_polls = std::size_t(1) << 14;
+  auto poll = [&](std::size_t i, double fraction) {
+    return i % between_polls != 0 || !parameters.callback || parameters.callback(fraction);
+  };
+  auto accept_results = [&](double fraction) {
     const auto t0 = Clock::now();
-    for (const Morphological_projection& r : results) {
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      if (!poll(i + 1, fraction)) return false;
+      const Morphological_projection& r = results[i];
       if (r.status != Morphological_projection_status::converged || !accepted.try_insert(r.point)) continue;
       front.push_back(output.size());
       output.push_back(r.point, r.normal);
       if (centers) centers->push_back(r.center);
     }
     report.selection_seconds += seconds_since(t0);
+    return true;
   };
   auto finish_rate = [&]() {
     report.projections_per_second =
@@ -109,16 +119,18 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     return report;
   };
 
+  if (!poll(0, 0.0)) return cancelled();  // the projector's set-up is behind us
   // 1. The input samples, thinned to the spacing, offset by the element's support point along their normal.
   {
     const auto t0 = Clock::now();
     internal::Poisson_disk_grid thinning(h);
     std::vector<Vector3> starts;
-    for (std::size_t i = 0; i < samples.size(); ++i)
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      if (!poll(i + 1, 0.0)) return cancelled();
       if (thinning.try_insert(samples.points[i])) starts.push_back(projector.offset_seed(i));
+    }
     report.selection_seconds += seconds_since(t0);
-    if (!project_all(starts, 0.0, 0.5)) return cancelled();
-    accept_results();
+    if (!project_all(starts, 0.0, 0.5) || !accept_results(0.5)) return cancelled();
   }
 
   // 2. Grow over what the offsets missed: rings of six candidates around every newly accepted point.
@@ -130,7 +142,10 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     const auto t0 = Clock::now();
     internal::Poisson_disk_grid proposed(0.75 * h);
     std::vector<Vector3> starts;
-    for (std::size_t a : front) {
+    const double done = 1 - std::pow(0.8, report.rounds - 1), next = 1 - std::pow(0.8, report.rounds);
+    for (std::size_t f = 0; f < front.size(); ++f) {
+      if (!poll(4 * (f + 1), 0.5 + 0.5 * done)) return cancelled();  // six candidates each: every 4096
+      const std::size_t a = front[f];
       const Vector3& p = output.points[a];
       const Vector3& n = output.normals[a];
       const Vector3 t1 = (std::abs(n.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY()).cross(n).normalized();
@@ -148,9 +163,8 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     front.clear();
     report.selection_seconds += seconds_since(t0);
     if (starts.empty()) break;
-    const double done = 1 - std::pow(0.8, report.rounds - 1), next = 1 - std::pow(0.8, report.rounds);
-    if (!project_all(starts, 0.5 + 0.5 * done, 0.5 + 0.5 * next)) return cancelled();
-    accept_results();
+    if (!project_all(starts, 0.5 + 0.5 * done, 0.5 + 0.5 * next) || !accept_results(0.5 + 0.5 * next))
+      return cancelled();
   }
   if (parameters.callback && !parameters.callback(1.0)) return cancelled();
 

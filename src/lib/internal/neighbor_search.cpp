@@ -131,8 +131,12 @@ void Neighbor_search::layout(const std::vector<Vector3>& points, double cell_siz
     fill.insert(fill.end(), cell_start_.begin() + std::ptrdiff_t(c),
                 cell_start_.begin() + std::ptrdiff_t(std::min(cells, c + points_between_polls)));
   }
+  // The scatter writes the sorted arrays in cell order, i.e. at random for points in input order: its first
+  // 65536 points touch nearly every fresh page of them (88 ms of CPU between two polls for 10^6 points
+  // on a loaded machine), so it polls 8 times as often.
+  constexpr std::size_t scatter_between_polls = points_between_polls / 8;
   for (std::size_t i = 0; i < n; ++i) {
-    poll_at(i, n, 3);
+    if (i % scatter_between_polls == 0) poll(callback, begin + step * (3 + double(i) / double(n)));
     const std::uint32_t s = fill[cell_of[i]]++;
     points_[s] = points[i];
     index_[s] = std::uint32_t(i);

@@ -36,6 +36,18 @@ struct Node {
 static_assert(sizeof(Node) == 64);
 constexpr std::uint32_t leaf_bit = 0x80000000u;
 
+// The traversal's form of the tree: each internal node holds the bounds of its two children side by side
+// (lane 0 the left child, lane 1 the right one), so that both lower bounds come from one pass of two-lane
+// SSE2 arithmetic (lower_bound2_pair). Two cache lines; the children's references are inner-node indices
+// or leaf_bit | leaf index.
+struct alignas(64) Child_pair {
+  float lo[3][2], hi[3][2];
+  float c[3][2], n[3][2];
+  float a[2], b[2], r[2];
+  std::uint32_t child[2];
+};
+static_assert(sizeof(Child_pair) == 128);
+
 float round_down(double v) {
   const float f = float(v);
   return double(f) > v ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
@@ -49,24 +61,36 @@ float round_up(double v) {
 // by more than a relative 1e-9, far above its rounding, so that no sample at the best distance is missed.
 constexpr double prune_factor = 1 - 1e-9;
 
-// max through the SSE2 instruction: branch-free (the traversal's comparisons are unpredictable).
-inline double max2(double a, double b) { return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(a), _mm_set_sd(b))); }
-inline double gap(double v, double lo, double hi) { return max2(max2(lo - v, v - hi), 0.0); }
+inline __m128d load_pair(const float* v) {
+  return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(v))));
+}
+inline __m128d gap_pair(__m128d v, __m128d lo, __m128d hi) {
+  return _mm_max_pd(_mm_max_pd(_mm_sub_pd(lo, v), _mm_sub_pd(v, hi)), _mm_setzero_pd());
+}
 
-// Returns early, from the box alone, when that already exceeds `limit`.
-inline double lower_bound2(const Node& node, const double* q, double limit) {
-  const double g0 = gap(q[0], double(node.lo[0]), double(node.hi[0]));
-  const double g1 = gap(q[1], double(node.lo[1]), double(node.hi[1]));
-  const double g2 = gap(q[2], double(node.lo[2]), double(node.hi[2]));
-  const double box = (g0 * g0 + g1 * g1 + g2 * g2) * prune_factor;
-  if (box > limit) return box;
-  const double v0 = q[0] - double(node.c[0]), v1 = q[1] - double(node.c[1]), v2 = q[2] - double(node.c[2]);
-  const double u = v0 * double(node.n[0]) + v1 * double(node.n[1]) + v2 * double(node.n[2]);
-  const double g = gap(u, double(node.a), double(node.b));
-  const double t2 = v0 * v0 + v1 * v1 + v2 * v2 - u * u;
-  const double r = double(node.r);
-  const double h = max2(std::sqrt(max2(t2, 0.0)) - r, 0.0);
-  return max2(box, (g * g + h * h) * prune_factor);
+// The squared distance from q (the query minus the origin) to both children of `pair` (lane 0 left, lane
+// 1 right), bounded below by the box and by the slab; max instead of branches (the traversal's
+// comparisons are unpredictable), and no early return on the box: the pass costs what one scalar box test
+// did.
+inline __m128d lower_bound2_pair(const Child_pair& pair, const __m128d q[3]) {
+  const __m128d g0 = gap_pair(q[0], load_pair(pair.lo[0]), load_pair(pair.hi[0]));
+  const __m128d g1 = gap_pair(q[1], load_pair(pair.lo[1]), load_pair(pair.hi[1]));
+  const __m128d g2 = gap_pair(q[2], load_pair(pair.lo[2]), load_pair(pair.hi[2]));
+  const __m128d factor = _mm_set1_pd(prune_factor);
+  const __m128d box =
+      _mm_mul_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(g0, g0), _mm_mul_pd(g1, g1)), _mm_mul_pd(g2, g2)), factor);
+  const __m128d v0 = _mm_sub_pd(q[0], load_pair(pair.c[0]));
+  const __m128d v1 = _mm_sub_pd(q[1], load_pair(pair.c[1]));
+  const __m128d v2 = _mm_sub_pd(q[2], load_pair(pair.c[2]));
+  const __m128d u = _mm_add_pd(_mm_add_pd(_mm_mul_pd(v0, load_pair(pair.n[0])), _mm_mul_pd(v1, load_pair(pair.n[1]))),
+                               _mm_mul_pd(v2, load_pair(pair.n[2])));
+  const __m128d g = gap_pair(u, load_pair(pair.a), load_pair(pair.b));
+  const __m128d t2 = _mm_sub_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(v0, v0), _mm_mul_pd(v1, v1)), _mm_mul_pd(v2, v2)),
+                                _mm_mul_pd(u, u));
+  const __m128d h = _mm_max_pd(_mm_sub_pd(_mm_sqrt_pd(_mm_max_pd(t2, _mm_setzero_pd())), load_pair(pair.r)),
+                               _mm_setzero_pd());
+  const __m128d slab = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(g, g), _mm_mul_pd(h, h)), factor);
+  return _mm_max_pd(box, slab);
 }
 
 // The distance as nanoflann's L2 adaptor summed it (query minus point, x then y then z), which the
@@ -84,7 +108,8 @@ struct Closest_sample_search::Impl {
   std::vector<double> x, y, z;          // the same coordinates, one array each (the leaf scans)
   std::vector<std::uint32_t> original;  // input index of each slot
   std::vector<std::uint32_t> slot_of;   // slot of each input index
-  std::vector<Node> nodes;
+  std::vector<Child_pair> pairs;  // the internal nodes
+  std::uint32_t root = 0;         // reference of the root (a leaf for up to leaf_size samples)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> leaves;  // slots [first, last) of each leaf
   // The bounds are of the points minus `origin` (the box centre: float precision relative to the set's
   // size, not its position), each widened by `slack`, far above the rounding of those subtractions.
@@ -98,8 +123,10 @@ struct Closest_sample_search::Impl {
     origin = 0.5 * (lo + hi);
     slack = 1e-12 * (origin.cwiseAbs().maxCoeff() + (hi - lo).maxCoeff());
     for (Vector3& p : points) p -= origin;
+    std::vector<Node> nodes;
     nodes.reserve(2 * (input.size() / leaf_size + 1));
-    build(0, std::uint32_t(input.size()));
+    build(nodes, 0, std::uint32_t(input.size()));
+    to_pairs(nodes);
     std::vector<Vector3> sorted(points.size());
     for (std::size_t k = 0; k < original.size(); ++k) {
       sorted[k] = input[original[k]];
@@ -112,7 +139,7 @@ struct Closest_sample_search::Impl {
 
   // Builds the subtree of original[first, last) (a median split of the box's longest side) and returns
   // its node. `points` is still in input order, minus the origin, here.
-  std::uint32_t build(std::uint32_t first, std::uint32_t last) {
+  std::uint32_t build(std::vector<Node>& nodes, std::uint32_t first, std::uint32_t last) {
     const std::uint32_t id = std::uint32_t(nodes.size());
     nodes.emplace_back();
     Vector3 lo = points[original[first]], hi = lo, mean = Vector3::Zero();
@@ -136,7 +163,7 @@ struct Closest_sample_search::Impl {
       node.lo[d] = round_down(lo[d] - slack), node.hi[d] = round_up(hi[d] + slack);
       node.c[d] = float(mean[d]), node.n[d] = float(n[d]);
     }
-    // The slab from the same arithmetic as lower_bound2 on the stored centre and axis.
+    // The slab from the same arithmetic as lower_bound2_pair on the stored centre and axis.
     double a = std::numeric_limits<double>::infinity(), b = -a, r = 0;
     for (std::uint32_t k = first; k < last; ++k) {
       const Vector3& p = points[original[k]];
@@ -160,10 +187,34 @@ struct Closest_sample_search::Impl {
                        const double pi = points[i][axis], pj = points[j][axis];
                        return pi < pj || (pi == pj && i < j);
                      });
-    build(first, middle);
-    const std::uint32_t right = build(middle, last);
+    build(nodes, first, middle);
+    const std::uint32_t right = build(nodes, middle, last);
     nodes[id].link = right;  // `node` may have moved: the vector grew
     return id;
+  }
+
+  // Moves the bounds of each internal node's children into the node (Child_pair), in preorder: a left
+  // child still follows its parent.
+  void to_pairs(const std::vector<Node>& nodes) {
+    std::vector<std::uint32_t> ref(nodes.size());
+    std::uint32_t inner = 0;
+    for (std::size_t id = 0; id < nodes.size(); ++id) ref[id] = nodes[id].link & leaf_bit ? nodes[id].link : inner++;
+    pairs.resize(inner);
+    for (std::size_t id = 0; id < nodes.size(); ++id) {
+      if (nodes[id].link & leaf_bit) continue;
+      Child_pair& pair = pairs[ref[id]];
+      const std::uint32_t children[2] = {std::uint32_t(id + 1), nodes[id].link};
+      for (int lane = 0; lane < 2; ++lane) {
+        const Node& c = nodes[children[lane]];
+        for (int d = 0; d < 3; ++d) {
+          pair.lo[d][lane] = c.lo[d], pair.hi[d][lane] = c.hi[d];
+          pair.c[d][lane] = c.c[d], pair.n[d][lane] = c.n[d];
+        }
+        pair.a[lane] = c.a, pair.b[lane] = c.b, pair.r[lane] = c.r;
+        pair.child[lane] = ref[children[lane]];
+      }
+    }
+    root = ref[0];
   }
 
   // The sample of smallest distance (ties: smallest input index) among those at most sqrt(best2) away,
@@ -171,34 +222,52 @@ struct Closest_sample_search::Impl {
   void nearest(const Vector3& query, double& best2, std::uint32_t& best) const {
     const double* q = query.data();
     const Vector3 shifted = query - origin;
-    const double* o = shifted.data();
+    const __m128d o[3] = {_mm_set1_pd(shifted[0]), _mm_set1_pd(shifted[1]), _mm_set1_pd(shifted[2])};
+    const __m128d qx = _mm_set1_pd(q[0]), qy = _mm_set1_pd(q[1]), qz = _mm_set1_pd(q[2]);
     struct Entry {
-      std::uint32_t node;
+      std::uint32_t ref;
       double bound2;
     };
     Entry stack[128];
     int top = 0;
-    stack[top++] = {0, lower_bound2(nodes[0], o, best2)};
+    stack[top++] = {root, 0.0};
     while (top > 0) {
       const Entry e = stack[--top];
       if (e.bound2 > best2) continue;
-      const Node& node = nodes[e.node];
-      if (node.link & leaf_bit) {
-        const auto [first, last] = leaves[node.link & ~leaf_bit];
-        // Distances first (a vectorised loop over the coordinate arrays), then the minimum.
+      if (e.ref & leaf_bit) {
+        const auto [first, last] = leaves[e.ref & ~leaf_bit];
+        // Distances and their minimum two at a time; most leaves reached hold no closer sample, and only
+        // those that do are scanned for the winner (ties by index). minpd returns its second operand
+        // when the first is NaN: a NaN distance never becomes the minimum, as it never passes the test below.
         double d2[leaf_size];
         const std::uint32_t count = last - first;
         const double *xs = x.data() + first, *ys = y.data() + first, *zs = z.data() + first;
-        for (std::uint32_t k = 0; k < count; ++k) {
+        __m128d lowest2 = _mm_set1_pd(std::numeric_limits<double>::infinity());
+        std::uint32_t k = 0;
+        for (; k + 2 <= count; k += 2) {
+          const __m128d dx = _mm_sub_pd(qx, _mm_loadu_pd(xs + k));
+          const __m128d dy = _mm_sub_pd(qy, _mm_loadu_pd(ys + k));
+          const __m128d dz = _mm_sub_pd(qz, _mm_loadu_pd(zs + k));
+          const __m128d d = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+          _mm_storeu_pd(d2 + k, d);
+          lowest2 = _mm_min_pd(d, lowest2);
+        }
+        double lowest = _mm_cvtsd_f64(_mm_min_sd(_mm_unpackhi_pd(lowest2, lowest2), lowest2));
+        for (; k < count; ++k) {
           const double dx = q[0] - xs[k], dy = q[1] - ys[k], dz = q[2] - zs[k];
           d2[k] = dx * dx + dy * dy + dz * dz;
+          if (d2[k] < lowest) lowest = d2[k];
         }
-        for (std::uint32_t k = 0; k < count; ++k)
+        if (!(lowest <= best2)) continue;
+        for (k = 0; k < count; ++k)
           if (d2[k] <= best2 && (d2[k] < best2 || original[first + k] < best)) best2 = d2[k], best = original[first + k];
         continue;
       }
-      const std::uint32_t left = e.node + 1, right = node.link;
-      const double bl = lower_bound2(nodes[left], o, best2), br = lower_bound2(nodes[right], o, best2);
+      const Child_pair& pair = pairs[e.ref];
+      alignas(16) double bound[2];
+      _mm_store_pd(bound, lower_bound2_pair(pair, o));
+      const double bl = bound[0], br = bound[1];
+      const std::uint32_t left = pair.child[0], right = pair.child[1];
       // The nearer child is taken first (pushed last).
       if (bl <= br) {
         if (br <= best2) stack[top++] = {right, br};
@@ -236,21 +305,23 @@ void Closest_sample_search::in_ball(const Vector3& q, double radius, std::vector
   if (!impl_) return;
   const double r2 = radius * radius;
   const Vector3 shifted = q - impl_->origin;
+  const __m128d o[3] = {_mm_set1_pd(shifted[0]), _mm_set1_pd(shifted[1]), _mm_set1_pd(shifted[2])};
   std::uint32_t stack[128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = impl_->root;
   while (top > 0) {
-    const std::uint32_t id = stack[--top];
-    const Node& node = impl_->nodes[id];
-    if (lower_bound2(node, shifted.data(), r2) > r2) continue;
-    if (node.link & leaf_bit) {
-      const auto [first, last] = impl_->leaves[node.link & ~leaf_bit];
+    const std::uint32_t ref = stack[--top];
+    if (ref & leaf_bit) {
+      const auto [first, last] = impl_->leaves[ref & ~leaf_bit];
       for (std::uint32_t k = first; k < last; ++k)
         if (distance2(q.data(), impl_->points[k]) < r2) out.push_back(impl_->original[k]);
       continue;
     }
-    stack[top++] = node.link;
-    stack[top++] = id + 1;
+    const Child_pair& pair = impl_->pairs[ref];
+    alignas(16) double bound[2];
+    _mm_store_pd(bound, lower_bound2_pair(pair, o));
+    if (bound[1] <= r2) stack[top++] = pair.child[1];
+    if (bound[0] <= r2) stack[top++] = pair.child[0];
   }
   std::sort(out.begin(), out.end());
 }

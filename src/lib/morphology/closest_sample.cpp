@@ -93,6 +93,11 @@ inline __m128d lower_bound2_pair(const Child_pair& pair, const __m128d q[3]) {
   return _mm_max_pd(box, slab);
 }
 
+// The running best of a scan: (d2, i) replaces (best2, best) when lexicographically smaller.
+inline void take(double d2, std::uint32_t i, double& best2, std::uint32_t& best) {
+  if (d2 < best2 || (d2 == best2 && i < best)) best2 = d2, best = i;
+}
+
 // The distance as nanoflann's L2 adaptor summed it (query minus point, x then y then z), which the
 // previous kd-tree compared: the same nearest sample.
 inline double distance2(const double* q, const Vector3& p) {
@@ -259,8 +264,16 @@ struct Closest_sample_search::Impl {
           if (d2[k] < lowest) lowest = d2[k];
         }
         if (!(lowest <= best2)) continue;
-        for (k = 0; k < count; ++k)
-          if (d2[k] <= best2 && (d2[k] < best2 || original[first + k] < best)) best2 = d2[k], best = original[first + k];
+        // The winner is the sample at the minimum of lowest index (the running test of a scan, d < best2
+        // or equal with a lower index, keeps the same one): a vectorised search for the equal distances.
+        const __m128d target = _mm_set1_pd(lowest);
+        for (k = 0; k + 2 <= count; k += 2) {
+          const int equal = _mm_movemask_pd(_mm_cmpeq_pd(_mm_loadu_pd(d2 + k), target));
+          if (equal & 1) take(lowest, original[first + k], best2, best);
+          if (equal & 2) take(lowest, original[first + k + 1], best2, best);
+        }
+        for (; k < count; ++k)
+          if (d2[k] == lowest) take(lowest, original[first + k], best2, best);
         continue;
       }
       const Child_pair& pair = pairs[e.ref];

@@ -121,6 +121,19 @@ void Neighbor_search::layout(const std::vector<Vector3>& points, double cell_siz
     cell_start_[c + 1] += cell_start_[c];
   }
   poll(callback, begin + 2 * step);
+  // The sorted arrays are written in order chunk by chunk first: the scatter below writes them at random,
+  // and on fresh memory its first few thousand points alone would fault in every page (66 ms of CPU
+  // between two polls for 10^6 points on a loaded machine).
+  points_.reserve(n);
+  index_.reserve(n);
+  slot_of_.reserve(n);
+  for (std::size_t c = 0; c < n; c += points_between_polls) {
+    poll(callback, begin + 2 * step);  // the fill pass below reports the progress from there
+    const std::size_t e = std::min(n, c + points_between_polls);
+    points_.resize(e, Vector3::Zero());
+    index_.resize(e, 0);
+    slot_of_.resize(e, 0);
+  }
   points_.resize(n);
   index_.resize(n);
   slot_of_.resize(n);
@@ -131,12 +144,8 @@ void Neighbor_search::layout(const std::vector<Vector3>& points, double cell_siz
     fill.insert(fill.end(), cell_start_.begin() + std::ptrdiff_t(c),
                 cell_start_.begin() + std::ptrdiff_t(std::min(cells, c + points_between_polls)));
   }
-  // The scatter writes the sorted arrays in cell order, i.e. at random for points in input order: its first
-  // 65536 points touch nearly every fresh page of them (88 ms of CPU between two polls for 10^6 points
-  // on a loaded machine), so it polls 8 times as often.
-  constexpr std::size_t scatter_between_polls = points_between_polls / 8;
   for (std::size_t i = 0; i < n; ++i) {
-    if (i % scatter_between_polls == 0) poll(callback, begin + step * (3 + double(i) / double(n)));
+    poll_at(i, n, 3);
     const std::uint32_t s = fill[cell_of[i]]++;
     points_[s] = points[i];
     index_[s] = std::uint32_t(i);

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 #include <random>
 
 namespace {
@@ -103,6 +104,46 @@ TEST(TldiCollision, DistanceAlongObliqueRaysUsesTheRayLength) {
   const double corner = std::sqrt(1 + 2 * std::pow(1.0 / 3.8, 2));
   EXPECT_GT(*result.distance, depth_gap);
   EXPECT_NEAR(*result.distance, depth_gap * corner, 0.01 * depth_gap);
+}
+
+// Oriented splats (normals fitted by estimate_normals) follow the surface across each splat's footprint:
+// against the exact ray-sphere depths, the front layers' centres are closer than the cylinders', and fewer
+// pixels beside the silhouette hold a layer (an edge-on disc projects to a thin ellipse).
+TEST(Tldi, OrientedSplatsFollowTheSphereAndThinItsSilhouette) {
+  const double R = 0.5;
+  const int res = 1023;  // splats about 1.8 pixels wide, as in the paper's benchmark
+  pmorph::Splat_cloud cylinders = sphere(Vector3::Zero(), R, 20000);
+  pmorph::Splat_cloud discs = cylinders;
+  pmorph::estimate_normals(discs);
+  for (std::size_t k = 0; k < discs.points.size(); ++k)  // PCA of 10 neighbours on a sphere: the radial direction
+    ASSERT_GT(std::abs(discs.normals[k].dot(discs.points[k].normalized())), 0.99) << k;
+  double error[2] = {0, 0}, worst[2] = {0, 0};
+  int outside[2] = {0, 0}, hits = 0;
+  for (int mode = 0; mode < 2; ++mode) {
+    const pmorph::Tldi tldi = pmorph::build_tldi(mode ? discs : cylinders, camera(res));
+    for (int j = 0; j < res; ++j)
+      for (int i = 0; i < res; ++i) {
+        // The ray eye + t (X, Y, -1), t the view depth, against the sphere at the origin.
+        const double X = (i + 0.5) / res * 2 - 1, Y = 1 - (j + 0.5) / res * 2;
+        const double a = X * X + Y * Y + 1, b = -8, c = 16 - R * R, disc = b * b - 4 * a * c;
+        if (disc < 0) {
+          outside[mode] += tldi.number_of_layers(i, j) > 0;
+          continue;
+        }
+        const double front = (-b - std::sqrt(disc)) / (2 * a);
+        hits += mode == 0;
+        ASSERT_GT(tldi.number_of_layers(i, j), 0u) << i << ' ' << j;  // no hole in either
+        const double e = std::abs(tldi.layer(i, j, 0).centre - front);
+        error[mode] += e;
+        worst[mode] = std::max(worst[mode], e);
+      }
+  }
+  const double mean_radius = std::accumulate(cylinders.radii.begin(), cylinders.radii.end(), 0.0) / 20000;
+  std::cout << "[ oriented ] mean |front layer - sphere| cylinders " << error[0] / hits / mean_radius << " r, discs "
+            << error[1] / hits / mean_radius << " r; worst " << worst[0] / mean_radius << " / " << worst[1] / mean_radius
+            << " r; pixels beside the silhouette with a layer " << outside[0] << " / " << outside[1] << '\n';
+  EXPECT_LT(error[1], 0.25 * error[0]);  // measured 0.067 r against 0.41 r
+  EXPECT_LT(outside[1], outside[0] / 2.5);  // measured 176 against 662 pixels
 }
 
 TEST(Tldi, NestedSpheresGiveTwoLayersPerShell) {
@@ -373,19 +414,24 @@ TEST(TldiCollision, RandomPosesOfSampledMeshesAgreeWithExactMeshIntersection) {
   std::mt19937 random(2014);
   const Mesh mesh_a = normalized_mesh(path_a), mesh_b = normalized_mesh(path_b);
   const pmorph::Splat_cloud a = sample(mesh_a, 30000, random), b0 = sample(mesh_b, 30000, random);
+  pmorph::Splat_cloud oriented_a = a, oriented_b0 = b0;  // the same splats, oriented along fitted normals
+  pmorph::estimate_normals(oriented_a);
+  pmorph::estimate_normals(oriented_b0);
   const CGAL::Side_of_triangle_mesh<Mesh, Kernel> inside_a(mesh_a);
   std::uniform_real_distribution<double> angle(0, 2 * 3.14159265358979323846), distance(0.0, 2.6);
   int poses = 300, positives = 0;
-  int false_negatives[3] = {0, 0, 0}, false_positives[3] = {0, 0, 0};  // surfaces (the paper), solid, stack surfaces
+  // surfaces (the paper), solid, stack surfaces, oriented splats with stack surfaces
+  int false_negatives[4] = {0, 0, 0, 0}, false_positives[4] = {0, 0, 0, 0};
   for (int pose = 0; pose < poses; ++pose) {
     const double ty = angle(random), tz = angle(random), dx = distance(random);
     // B rotated about y then z, then moved along +x (the paper's protocol).
     const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(tz, Vector3::UnitZ()) * Eigen::AngleAxisd(ty, Vector3::UnitY())).toRotationMatrix();
-    pmorph::Splat_cloud b = b0;
+    pmorph::Splat_cloud b = b0, oriented_b = oriented_b0;
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) b.transform[4 * r + c] = rotation(r, c);
       b.transform[4 * r + 3] = r == 0 ? dx : 0;
     }
+    oriented_b.transform = b.transform;
     Mesh mesh_b_posed = mesh_b;
     PMP::transform(Kernel::Aff_transformation_3(rotation(0, 0), rotation(0, 1), rotation(0, 2), dx, rotation(1, 0),
                                                 rotation(1, 1), rotation(1, 2), 0, rotation(2, 0), rotation(2, 1),
@@ -395,13 +441,14 @@ TEST(TldiCollision, RandomPosesOfSampledMeshesAgreeWithExactMeshIntersection) {
     const bool truth = PMP::do_intersect(mesh_a, mesh_b_posed) ||
                        inside_a(mesh_b_posed.point(*mesh_b_posed.vertices().begin())) == CGAL::ON_BOUNDED_SIDE ||
                        inside_b(mesh_a.point(*mesh_a.vertices().begin())) == CGAL::ON_BOUNDED_SIDE;
-    bool answers[3];
-    for (int mode = 0; mode < 3; ++mode) {
+    bool answers[4];
+    for (int mode = 0; mode < 4; ++mode) {
       pmorph::Collision_options options;
       options.all_colliding_pixels = false;
       options.solid = mode == 1;
-      options.stack_surfaces = mode == 2;
-      answers[mode] = pmorph::collide(a, b, camera(256), options).collides;
+      options.stack_surfaces = mode >= 2;
+      answers[mode] = mode == 3 ? pmorph::collide(oriented_a, oriented_b, camera(256), options).collides
+                                : pmorph::collide(a, b, camera(256), options).collides;
       false_negatives[mode] += truth && !answers[mode];
       false_positives[mode] += answers[mode] && !truth;
     }
@@ -409,9 +456,9 @@ TEST(TldiCollision, RandomPosesOfSampledMeshesAgreeWithExactMeshIntersection) {
     EXPECT_TRUE(answers[2] || !answers[0]) << "pose " << pose;
     positives += truth;
   }
-  double error[3];
-  const char* names[3] = {"surfaces:", "solid:   ", "stacks:  "};
-  for (int mode = 0; mode < 3; ++mode) {
+  double error[4];
+  const char* names[4] = {"surfaces:", "solid:   ", "stacks:  ", "oriented+stacks:"};
+  for (int mode = 0; mode < 4; ++mode) {
     error[mode] = double(false_negatives[mode] + false_positives[mode]) / poses;
     std::cout << "[ mesh poses ] " << names[mode] << poses << " poses, " << positives << " colliding, "
               << false_negatives[mode] << " false negatives, " << false_positives[mode] << " false positives (error rate "
@@ -421,6 +468,7 @@ TEST(TldiCollision, RandomPosesOfSampledMeshesAgreeWithExactMeshIntersection) {
   EXPECT_LT(positives, poses - 30);
   EXPECT_LE(error[0], 0.04);
   EXPECT_LE(error[1], 0.02);
+  EXPECT_LE(error[3], 0.01);  // oriented splats with stack surfaces: measured 0.67 % (2 false negatives)
 }
 
 }  // namespace

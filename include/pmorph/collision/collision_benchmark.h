@@ -19,6 +19,8 @@ struct Collision_benchmark_options {
   int steps = 30;                   ///< rotation steps about y and about z at each distance
   std::vector<double> compression_factors{1.0, 0.5, 0.25, 0.1, 0.05, 0.01, 0.005};
   int resolution = 1024;
+  /// Oriented splats (Splat_cloud::normals, estimated by estimate_normals) instead of view-aligned cylinders.
+  bool oriented_splats = false;
   bool baseline = true;             ///< the k-d tree rebuilt every frame, in the same run
   /// Frames timed per distance for the runtime (Table 2, Fig. 10), spread over its rotations, each a
   /// user's frame on all cores; the accuracy answers every case (cases in parallel, one thread each).

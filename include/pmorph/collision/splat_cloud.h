@@ -33,13 +33,22 @@ namespace pmorph {
 /// A cloud as the TLDI rasterizer sees it. Radii: `radii` (one per point) when not empty, else `radius`.
 /// `transform` (row-major 3 x 4, [R | t]) is applied to the points while rasterizing, so that a rigidly
 /// moving cloud needs no copy per frame.
+///
+/// `normals` (one unit vector per point, orientation irrelevant) when not empty make the splats oriented
+/// discs instead of the paper's view-aligned cylinders (pmorph's addition): a disc of radius r_i in the
+/// point's tangent plane projects to an ellipse (narrow where the surface is seen edge-on, at least half a
+/// pixel wide), and at each pixel its depth interval is [z - r_i, z + r_i] about the depth z where the
+/// pixel's ray meets that plane (kept within the ball), so layers follow the surface across a splat's
+/// footprint. The normals are turned by `transform`'s linear part.
 struct Splat_cloud {
   std::vector<Vector3> points;
   std::vector<double> radii;
+  std::vector<Vector3> normals;
   double radius = 0;
   std::array<double, 12> transform{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 
-  /// Throws Input_error / Parameter_error when the radii are missing, negative, non-finite or mismatched.
+  /// Throws Input_error / Parameter_error when the radii are missing, negative, non-finite or mismatched,
+  /// or the normals mismatched, zero or non-finite.
   void validate(const std::string& name) const;
   void set_transform(const std::array<double, 16>& row_major_4x4);
 };
@@ -48,6 +57,11 @@ struct Splat_cloud {
 /// knn_splat_radii (Operation_cancelled when it stops the estimation; `radii` is then left unchanged).
 void estimate_radii(Splat_cloud& cloud, unsigned int k = 7, double scale = 0.65, double splat_scale = 1.0,
                     bool parallel = true, const Progress_callback& callback = {});
+
+/// Fills `normals` with unit normals fitted to each point's k nearest neighbours (the eigenvector of the
+/// smallest eigenvalue of their covariance: PCA), for oriented splats. Throws Input_error with k or fewer
+/// points.
+void estimate_normals(Splat_cloud& cloud, unsigned int k = 10, bool parallel = true);
 
 namespace internal {
 

@@ -15,7 +15,7 @@ namespace {
 struct Collide_command_options {
   std::string a, b, transform_a, transform_b, radius = "auto", png;
   double rho = Collision_options().compression_factor;
-  bool solid = false, no_early_rejection = false, stack_surfaces = false;
+  bool solid = false, no_early_rejection = false, stack_surfaces = false, oriented_splats = false;
   Camera_options camera;
   Input_options in;
 };
@@ -37,6 +37,8 @@ const bool registered = register_command(
        sub.add_flag("--no-early-rejection", options->no_early_rejection, "Skip the early rejection test");
        sub.add_flag("--stack-surfaces", options->stack_surfaces,
                     "Also test the front and back surfaces of stacked layers, not only the layers' centres");
+       sub.add_flag("--oriented-splats", options->oriented_splats,
+                    "Oriented splats along the inputs' normals (fitted to 10 neighbours when missing), not cylinders");
        add_camera_options(sub, options->camera, false, 1024);
        add_input_options(sub, options->in);
        return std::function<int(Context&)>([options](Context& ctx) {
@@ -62,6 +64,15 @@ const bool registered = register_command(
            if (!b.empty()) estimate_radii(sb, 7, 0.65, 1.0, true, ctx.progress("radii B"));
          } else {
            sa.radius = sb.radius = parse_size(options->radius, "--radius").resolve((hi - lo).norm());
+         }
+         if (options->oriented_splats) {
+           for (auto [cloud, splats] : {std::pair{&a, &sa}, std::pair{&b, &sb}}) {
+             if (cloud->empty()) continue;
+             if (cloud->normals.size() == cloud->points.size())
+               splats->normals = cloud->normals;
+             else
+               estimate_normals(*splats);
+           }
          }
          Collision_options collision;
          collision.compression_factor = options->rho;

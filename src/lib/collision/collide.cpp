@@ -104,6 +104,7 @@ internal::Splat_source source_of(const Splat_cloud& cloud) {
   source.points = &cloud.points;
   source.radii = cloud.radii.empty() ? nullptr : &cloud.radii;
   source.radius = cloud.radius;
+  source.normals = cloud.normals.empty() ? nullptr : &cloud.normals;
   source.transform = cloud.transform.data();
   return source;
 }

@@ -151,7 +151,7 @@ std::vector<Vector3> sample_uniform(const Triangles& triangles, std::size_t n, s
   return points;
 }
 
-std::unique_ptr<Model> load_model(const std::string& path, std::size_t points, std::uint64_t seed) {
+std::unique_ptr<Model> load_model(const std::string& path, std::size_t points, std::uint64_t seed, bool oriented) {
   auto model = std::make_unique<Model>();
   model->name = path.substr(path.find_last_of('/') + 1);
   model->name = model->name.substr(0, model->name.find('.'));
@@ -183,6 +183,7 @@ std::unique_ptr<Model> load_model(const std::string& path, std::size_t points, s
     }
   }
   estimate_radii(model->cloud);
+  if (oriented) estimate_normals(model->cloud);
   for (double r : model->cloud.radii) model->mean_radius += r / double(model->cloud.radii.size());
   return model;
 }
@@ -590,7 +591,7 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
   collision.all_colliding_pixels = false;  // a frame stops at its first collision, as in the paper
 
   std::vector<std::unique_ptr<Model>> models;
-  for (const std::string& path : options.models) models.push_back(load_model(path, options.points, options.seed));
+  for (const std::string& path : options.models) models.push_back(load_model(path, options.points, options.seed, options.oriented_splats));
   // Progress in units of one model's accuracy part (truth 0.2, TLDI answers 0.6, timed frames 0.1,
   // diagnostics 0.1), plus one for the other parts.
   const double total_work = double(models.size()) + 1;
@@ -620,7 +621,8 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       << "Resolution " << options.resolution << "^2, camera (0,0,4) fov 90 near 1 far 6, " << options.distances
       << " distances x " << options.steps << " x " << options.steps << " rotations = " << all_poses.size()
       << " cases per model. Points: " << (options.points ? std::to_string(options.points) + " sampled" : "mesh vertices")
-      << ", radii 0.65 x distance to the 7th neighbour.\n\n";
+      << ", radii 0.65 x distance to the 7th neighbour"
+      << (options.oriented_splats ? ", oriented splats (normals: PCA of the 10 nearest neighbours)" : "") << ".\n\n";
 
   // The surface test's wrong cases at the main rho, classified by what the exact meshes show.
   struct Miss_summary {
@@ -886,6 +888,7 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       Splat_cloud a;
       a.points = sample_uniform(first.triangles, n, options.seed + n);
       estimate_radii(a, 7, 0.65, 1.0, true, still);
+      if (options.oriented_splats) estimate_normals(a);
       Tldi tldi;
       const double build = median_build_ms(a, camera, &tldi, still);
       const Layer_statistics ls = layer_statistics(tldi);

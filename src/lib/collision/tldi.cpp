@@ -1,8 +1,12 @@
 #include "tldi_workspace.h"
 
 #include <pmorph/collision/tldi.h>
+#include <pmorph/internal/neighbor_search.h>
+#include <pmorph/internal/parallel.h>
 #include <pmorph/internal/sub_progress.h>
 #include <pmorph/render/splat_radii.h>
+
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -23,6 +27,12 @@ void Splat_cloud::validate(const std::string& name) const {
       throw Input_error(name + ": point " + std::to_string(i) + " has a non-finite coordinate");
   for (double m : transform)
     if (!std::isfinite(m)) throw Parameter_error(name + " transform: not finite");
+  if (!normals.empty() && normals.size() != points.size())
+    throw Input_error(name + ": " + std::to_string(normals.size()) + " normals for " + std::to_string(points.size()) +
+                      " points");
+  for (std::size_t i = 0; i < normals.size(); ++i)
+    if (!(normals[i].norm() > 0) || !std::isfinite(normals[i].norm()))
+      throw Input_error(name + ": normal of point " + std::to_string(i) + " is zero or not finite");
 }
 
 void Splat_cloud::set_transform(const std::array<double, 16>& m) {
@@ -36,6 +46,34 @@ void estimate_radii(Splat_cloud& cloud, unsigned int k, double scale, double spl
   cloud.radii = knn_splat_radii(cloud.points, k, scale, parallel, callback);
   if (splat_scale != 1.0)
     for (double& r : cloud.radii) r *= splat_scale;
+}
+
+void estimate_normals(Splat_cloud& cloud, unsigned int k, bool parallel) {
+  if (k < 2) throw Parameter_error("k: a normal needs at least 2 neighbours");
+  if (cloud.points.size() <= k)
+    throw Input_error("splat normals: need more than k = " + std::to_string(k) + " points, got " +
+                      std::to_string(cloud.points.size()));
+  const internal::Neighbor_search search(cloud.points);
+  cloud.normals.assign(cloud.points.size(), Vector3(0, 0, 1));
+  auto body = [&](std::size_t b, std::size_t e) {
+    std::vector<std::size_t> indices;
+    std::vector<double> squared;
+    for (std::size_t i = b; i < e; ++i) {
+      search.k_nearest(cloud.points[i], k + 1, indices, squared);  // the point itself comes back first
+      Vector3 mean = Vector3::Zero();
+      for (std::size_t q : indices) mean += cloud.points[q];
+      mean /= double(indices.size());
+      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+      for (std::size_t q : indices) covariance += (cloud.points[q] - mean) * (cloud.points[q] - mean).transpose();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+      const Vector3 n = solver.eigenvectors().col(0);  // eigenvalues in increasing order
+      if (n.allFinite() && n.norm() > 0) cloud.normals[i] = n.normalized();
+    }
+  };
+  if (parallel)
+    internal::chunked_for<CGAL::Parallel_if_available_tag>(cloud.points.size(), body);
+  else
+    internal::chunked_for<CGAL::Sequential_tag>(cloud.points.size(), body);
 }
 
 Tldi_workspace::Tldi_workspace() : impl_(std::make_unique<internal::Tldi_workspace_impl>()) {}
@@ -57,6 +95,7 @@ Tldi build_tldi(const Splat_cloud& cloud, const Camera& camera, std::size_t max_
   source.points = &cloud.points;
   source.radii = cloud.radii.empty() ? nullptr : &cloud.radii;
   source.radius = cloud.radius;
+  source.normals = cloud.normals.empty() ? nullptr : &cloud.normals;
   source.transform = cloud.transform.data();
   internal::Splat_tiles& tiles = ws.a;
   // Progress: projection 0-30 %, binning 30-40 %, the tiles' layers 40-100 % (the concatenation after

@@ -43,22 +43,102 @@ bool screen_disc(const Camera_view& view, const Vector3& world, double radius, S
 /// pixel of the centre: the one a disc covering no pixel centre keeps).
 bool centre_in_image(const Splat_footprint& f, int w, int h) { return f.cx >= 0 && f.cy >= 0 && f.cx < w && f.cy < h; }
 
+/// The projection's inverse (pixel -> view ray) and its derivative, for oriented splats.
+struct Pixel_inverse {
+  double x0, y0, sx, sy;
+  bool perspective;
+  /// View depth where the ray through pixel point (px, py) meets the plane n . x = d (NaN when parallel).
+  double plane_depth(const Splat_footprint& f, double px, double py) const {
+    const double X = (px - x0) / sx, Y = (py - y0) / sy;
+    const double n_dot = perspective ? f.nx * X + f.ny * Y + f.nz : double(f.nz);
+    const double rhs = perspective ? double(f.plane_d) : f.plane_d - f.nx * X - f.ny * Y;
+    return std::abs(n_dot) > 1e-12 ? rhs / n_dot : std::nan("");
+  }
+};
+
+/// Pixel x = x0 + sx * X with X = x / z under perspective, x when orthographic (the same for y): read off
+/// the camera's own projection.
+Pixel_inverse pixel_inverse(const Camera_view& view) {
+  Pixel_inverse inv;
+  inv.perspective = view.camera().projection == Camera::Projection::perspective;
+  double x1, y1;
+  view.to_pixel(Vector3(0, 0, 1), inv.x0, inv.y0);
+  view.to_pixel(Vector3(1, 1, 1), x1, y1);
+  inv.sx = x1 - inv.x0;
+  inv.sy = y1 - inv.y0;
+  return inv;
+}
+
+/// The projected ellipse of an oriented splat (a disc of radius r in the plane through the view point v
+/// with unit normal n), linearized at its centre (the projection's Jacobian applied to two orthogonal radii
+/// of the disc, the first perpendicular to the ray through v). Its semi-axes are clamped to [0.5 px, the
+/// cylinder's screen radius]: a disc seen edge-on keeps half a pixel of width (the GPU's minimum point
+/// size, as for the cylinders), and the ellipse stays inside the pixel range of the ball's disc.
+void oriented_ellipse(const Pixel_inverse& inv, const Vector3& v, const Vector3& n, double radius, Splat_footprint& f) {
+  const Vector3 ray = inv.perspective ? Vector3(v.normalized()) : Vector3(0, 0, 1);
+  Vector3 t1 = n.cross(ray);
+  if (t1.norm() < 1e-9) t1 = n.cross(std::abs(n.x()) < 0.9 ? Vector3(1, 0, 0) : Vector3(0, 1, 0));
+  t1.normalize();
+  const Vector3 t2 = n.cross(t1);
+  auto project = [&](const Vector3& t) {  // pixel displacement of the view displacement radius * t
+    const Vector3 d = radius * t;
+    if (!inv.perspective) return Eigen::Vector2d(inv.sx * d.x(), inv.sy * d.y());
+    const double z = v.z();
+    return Eigen::Vector2d(inv.sx * (d.x() / z - v.x() * d.z() / (z * z)), inv.sy * (d.y() / z - v.y() * d.z() / (z * z)));
+  };
+  const Eigen::Vector2d e1 = project(t1), e2 = project(t2);
+  const double a = e1.x() * e1.x() + e2.x() * e2.x(), b = e1.x() * e1.y() + e2.x() * e2.y(),
+               c = e1.y() * e1.y() + e2.y() * e2.y();
+  const double mean = 0.5 * (a + c), spread = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+  const double big = double(f.radius_px) * f.radius_px;
+  const double major = std::clamp(mean + spread, 0.25, big);
+  const double minor = std::clamp(mean - spread, 0.25, major);
+  Eigen::Vector2d axis(1, 0);  // the major axis
+  const Eigen::Vector2d u(b, mean + spread - a), w(mean + spread - c, b);
+  if (std::max(u.squaredNorm(), w.squaredNorm()) > 1e-24 * (a + c) * (a + c))
+    axis = (u.squaredNorm() >= w.squaredNorm() ? u : w).normalized();
+  // Inverse of major * axis axis^T + minor * (I - axis axis^T).
+  const double p = 1.0 / major - 1.0 / minor;
+  f.conic_a = float(1.0 / minor + p * axis.x() * axis.x());
+  f.conic_b = float(p * axis.x() * axis.y());
+  f.conic_c = float(1.0 / minor + p * axis.y() * axis.y());
+  f.nx = float(n.x());
+  f.ny = float(n.y());
+  f.nz = float(n.z());
+  f.plane_d = float(n.dot(v));
+  f.depth_centre = float(v.z());
+  f.radius = float(radius);
+}
+
+/// Whether the splat covers pixel centre (i, j), and its squared normalized distance to the splat's
+/// centre: (x / projected radius)^2 for a cylinder, the ellipse's quadratic form for an oriented splat.
+bool covers(const Splat_footprint& f, int i, int j, double& distance2) {
+  const double dx = i + 0.5 - f.cx, dy = j + 0.5 - f.cy;
+  if (f.oriented) {
+    distance2 = f.conic_a * dx * dx + 2.0 * f.conic_b * dx * dy + f.conic_c * dy * dy;
+    return distance2 <= 1.0;
+  }
+  const double r2 = double(f.radius_px) * f.radius_px, d2 = dx * dx + dy * dy;
+  distance2 = d2 / r2;
+  return d2 <= r2;
+}
+
 /// Stage 2: depth interval and the exact pixel range. False when culled (a disc covering no pixel centre
-/// whose centre lies outside the image).
-bool finish_footprint(const Camera_view& view, double radius, const Screen_disc& d, Splat_footprint& f) {
+/// whose centre lies outside the image). `normal`: the view-frame unit normal of an oriented splat, or null.
+bool finish_footprint(const Camera_view& view, const Pixel_inverse& inv, double radius, const Vector3* normal,
+                      const Screen_disc& d, Splat_footprint& f) {
   const int w = view.camera().width, h = view.camera().height;
   int i0 = d.i0, i1 = d.i1, j0 = d.j0, j1 = d.j1;
   f.near_depth = float(d.v.z() - radius);
   f.far_depth = float(d.v.z() + radius);
+  f.oriented = normal != nullptr;
+  if (f.oriented) oriented_ellipse(inv, d.v, *normal, radius, f);
   // Does the disc hold any pixel centre? If not, the splat keeps the pixel its centre falls in. A disc
   // centred in the image and wider than half the pixel diagonal (0.7071) always does: no need to look.
-  bool any = f.radius_px > 0.7072f && centre_in_image(f, w, h);
-  const double r2 = double(f.radius_px) * f.radius_px;
+  bool any = !f.oriented && f.radius_px > 0.7072f && centre_in_image(f, w, h);
+  double unused;
   for (int j = j0; j <= j1 && !any; ++j)
-    for (int i = i0; i <= i1 && !any; ++i) {
-      const double dx = i + 0.5 - f.cx, dy = j + 0.5 - f.cy;
-      any = dx * dx + dy * dy <= r2;
-    }
+    for (int i = i0; i <= i1 && !any; ++i) any = covers(f, i, j, unused);
   f.centre_only = !any;
   if (!any) {
     const int i = int(std::floor(f.cx)), j = int(std::floor(f.cy));
@@ -73,10 +153,26 @@ bool finish_footprint(const Camera_view& view, double radius, const Screen_disc&
   return true;
 }
 
+/// The splat's normal in the view frame (the source's normal turned by the transform's linear part), or
+/// false for a view-aligned cylinder.
+bool view_normal(const Camera_view& view, const Splat_source& src, std::size_t i, Vector3& out) {
+  if (!src.normals) return false;
+  Vector3 n = (*src.normals)[i];
+  if (const double* m = src.transform)
+    n = Vector3(m[0] * n.x() + m[1] * n.y() + m[2] * n.z(), m[4] * n.x() + m[5] * n.y() + m[6] * n.z(),
+                m[8] * n.x() + m[9] * n.y() + m[10] * n.z());
+  out = Vector3(view.right().dot(n), view.up().dot(n), view.forward().dot(n));
+  const double norm = out.norm();
+  if (!(norm > 0) || !std::isfinite(norm)) return false;  // validated clouds never get here
+  out /= norm;
+  return true;
+}
+
 /// The screen footprint of one point; false when culled.
-bool footprint(const Camera_view& view, const Vector3& world, double radius, Splat_footprint& f) {
+bool footprint(const Camera_view& view, const Pixel_inverse& inv, const Vector3& world, double radius,
+               const Vector3* normal, Splat_footprint& f) {
   Screen_disc d;
-  return screen_disc(view, world, radius, f, d) && finish_footprint(view, radius, d, f);
+  return screen_disc(view, world, radius, f, d) && finish_footprint(view, inv, radius, normal, d, f);
 }
 
 Vector3 transformed(const Splat_source& src, std::size_t i) {
@@ -87,20 +183,26 @@ Vector3 transformed(const Splat_source& src, std::size_t i) {
                  m[8] * p.x() + m[9] * p.y() + m[10] * p.z() + m[11]);
 }
 
-/// The covered pixels of a footprint inside [x0, x1) x [y0, y1), with their blending weights.
+/// The covered pixels of a footprint inside [x0, x1) x [y0, y1), with their blending weights and depth
+/// intervals (an oriented splat's depth is where the pixel's ray meets its plane, kept within its ball).
 template <typename Emit>
-void for_each_covered_pixel(const Splat_footprint& f, int x0, int y0, int x1, int y1, Emit&& emit) {
-  const double r2 = double(f.radius_px) * f.radius_px;
+void for_each_covered_pixel(const Splat_footprint& f, const Pixel_inverse& inv, int x0, int y0, int x1, int y1,
+                            Emit&& emit) {
   const int i0 = std::max<int>(f.i0, x0), i1 = std::min<int>(f.i1, x1 - 1);
   const int j0 = std::max<int>(f.j0, y0), j1 = std::min<int>(f.j1, y1 - 1);
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
-      const double dx = i + 0.5 - f.cx, dy = j + 0.5 - f.cy;
-      const double d2 = dx * dx + dy * dy;
-      if (f.centre_only)
-        emit(i, j, float(std::exp(-std::min(d2 / r2, 4.0))));
-      else if (d2 <= r2)
-        emit(i, j, float(std::exp(-d2 / r2)));
+      double d2;
+      if (!covers(f, i, j, d2) && !f.centre_only) continue;
+      const float weight = float(std::exp(-std::min(d2, 4.0)));
+      if (!f.oriented) {
+        emit(i, j, weight, f.near_depth, f.far_depth);
+        continue;
+      }
+      double z = inv.plane_depth(f, i + 0.5, j + 0.5);
+      z = std::isfinite(z) ? std::clamp(z, double(f.depth_centre) - f.radius, double(f.depth_centre) + f.radius)
+                           : double(f.depth_centre);
+      emit(i, j, weight, float(z - f.radius), float(z + f.radius));
     }
 }
 
@@ -115,6 +217,7 @@ bool loop(bool parallel, std::size_t n, std::size_t chunk, Body&& body, const Pr
 bool Splat_tiles::project(const Camera_view& view, const std::vector<Splat_source>& sources, bool parallel,
                           const Progress_callback& callback) {
   view_ = view;
+  const Pixel_inverse inverse = pixel_inverse(view);
   sources_ = sources;
   width_ = view.camera().width;
   height_ = view.camera().height;
@@ -157,7 +260,8 @@ bool Splat_tiles::project(const Camera_view& view, const std::vector<Splat_sourc
       range = Tile_range{0, -1, 0, -1};
       if (!screen_disc(view, transformed(src, i), r, f, d)) continue;
       if (!centre_in_image(f, width_, height_)) {  // rare (image border): decide the cull exactly now
-        if (!finish_footprint(view, r, d, f)) continue;
+        Vector3 n;
+        if (!finish_footprint(view, inverse, r, view_normal(view, src, i, n) ? &n : nullptr, d, f)) continue;
         d.i0 = f.i0, d.i1 = f.i1, d.j0 = f.j0, d.j1 = f.j1;
       }
       ++drawn;
@@ -217,6 +321,7 @@ bool Splat_tiles::bin(const std::vector<char>* active, bool parallel, const Prog
 }
 
 void Splat_tiles::fragments(std::size_t t, Tile_fragments& out) const {
+  const Pixel_inverse inverse = pixel_inverse(view_);
   const int tx = int(t % std::size_t(tiles_x_)), ty = int(t / std::size_t(tiles_x_));
   out.x0 = tx * splat_tile_size;
   out.y0 = ty * splat_tile_size;
@@ -235,19 +340,22 @@ void Splat_tiles::fragments(std::size_t t, Tile_fragments& out) const {
     const Splat_source& src = sources_[s];
     const std::size_t i = *g - base_[s];
     Splat_footprint& f = out.footprints[std::size_t(g - first)];
-    if (!footprint(view_, transformed(src, i), src.radii ? (*src.radii)[i] : src.radius, f)) f.i0 = 0, f.i1 = -1;
+    Vector3 n;
+    if (!footprint(view_, inverse, transformed(src, i), src.radii ? (*src.radii)[i] : src.radius,
+                   view_normal(view_, src, i, n) ? &n : nullptr, f))
+      f.i0 = 0, f.i1 = -1;
   }
   // Count into offsets[slot + 2], prefix-sum, then fill through offsets[slot + 1] as cursors: afterwards
   // offsets[slot] .. offsets[slot + 1] delimit the pixel's list.
   for (const Splat_footprint& f : out.footprints)
-    for_each_covered_pixel(f, out.x0, out.y0, out.x1, out.y1,
-                           [&](int i, int j, float) { ++out.offsets[out.slot(i, j) + 2]; });
+    for_each_covered_pixel(f, inverse, out.x0, out.y0, out.x1, out.y1,
+                           [&](int i, int j, float, float, float) { ++out.offsets[out.slot(i, j) + 2]; });
   for (std::size_t q = 2; q < pixels + 2; ++q) out.offsets[q] += out.offsets[q - 1];
   out.fragments.resize(out.offsets[pixels + 1]);
   for (const std::uint32_t* g = first; g != last; ++g) {
     const Splat_footprint& f = out.footprints[std::size_t(g - first)];
-    for_each_covered_pixel(f, out.x0, out.y0, out.x1, out.y1, [&](int i, int j, float weight) {
-      out.fragments[out.offsets[out.slot(i, j) + 1]++] = Splat_fragment{f.near_depth, f.far_depth, weight, *g};
+    for_each_covered_pixel(f, inverse, out.x0, out.y0, out.x1, out.y1, [&](int i, int j, float weight, float near, float far) {
+      out.fragments[out.offsets[out.slot(i, j) + 1]++] = Splat_fragment{near, far, weight, *g};
     });
   }
   out.offsets.pop_back();

@@ -24,9 +24,10 @@
 
 namespace pmorph::internal {
 
-/// One pixel covered by one point's view-aligned cylinder: its depth interval [near, far] (view depth,
-/// centre depth -/+ radius) and the Gaussian blending weight exp(-x^2), x = distance of the pixel centre to
-/// the projected centre over the projected radius.
+/// One pixel covered by one point's splat: its depth interval [near, far] (view depth -/+ radius: the
+/// centre's depth for a view-aligned cylinder, the depth where the pixel's ray meets the splat's plane for
+/// an oriented splat) and the Gaussian blending weight exp(-x^2), x = distance of the pixel centre to the
+/// projected centre over the projected radius (an ellipse's Mahalanobis distance for an oriented splat).
 struct Splat_fragment {
   float near_depth;
   float far_depth;
@@ -39,6 +40,8 @@ struct Splat_source {
   const std::vector<Vector3>* points = nullptr;
   const std::vector<double>* radii = nullptr;
   double radius = 0;
+  /// Optional unit normals (one per point): oriented splats. Null: view-aligned cylinders (the paper's).
+  const std::vector<Vector3>* normals = nullptr;
   /// Optional affine transform applied on the fly (row-major 3x4, identity when null): moving a cloud
   /// between frames then costs no copy.
   const double* transform = nullptr;
@@ -53,6 +56,12 @@ struct Splat_footprint {
   float near_depth, far_depth;
   std::int16_t i0, i1, j0, j1;
   bool centre_only;  // no pixel centre inside the disc: the splat keeps the pixel holding its centre
+  // Oriented splats only (oriented = false: a view-aligned cylinder). The projected disc is the ellipse
+  // q^T [conic_a conic_b; conic_b conic_c] q <= 1 (q: pixel offset from (cx, cy)); the plane is
+  // n . x = plane_d in view coordinates; depth_centre is the centre's view depth, radius its radius.
+  bool oriented;
+  float conic_a, conic_b, conic_c;
+  float nx, ny, nz, plane_d, depth_centre, radius;
 };
 
 /// The tiles a point's disc may touch (inclusive; tx1 < tx0 when culled).

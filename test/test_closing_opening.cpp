@@ -747,13 +747,12 @@ class Closing_smooth_region {
 // nearest-neighbour distance over the same radius. Smooth parts: the mesh where the exact closing keeps it,
 // farther than 2 spacings from every sharp edge (> 30°), planar or curved (Closing_smooth_region). The
 // threshold applies to the planar parts, of one density; the curved ones mix densities (reported).
-// Known gap, disabled: planar parts 0.646 (goal 0.65), mean NN ratio 0.809, 2417 samples on 4252 spacing²;
-// curved parts 0.590 / 0.789 (2026-12-13 13:05 UTC, load 12). The earlier figure (0.584 at be42e4c, 0.437 at
-// e565550) came from a per-sample density counted in a ball of 2 spacings (about 7 samples): that estimator
-// reads 0.629 on the cube faces test_morphological_sampler measures at 0.734 by N and A, so it was replaced.
-// What is left is density: 0.57 samples per spacing² on the planar parts where a blue-noise set at the 6D
-// radius (0.97 spacing there) holds about 0.7; the nearest pair is 0.92 spacing apart.
-TEST(Closing, DISABLED_FandiskClosingIsBlueNoiseOnSmoothParts) {
+// Measured 2026-12-13 13:33 UTC (load 10.5): planar parts 0.673, mean NN ratio 0.832 (2364 samples on 4252
+// spacing²); curved parts 0.623 / 0.813. Before Σ's continuous relaxation: 0.646 / 0.809 and 0.590 / 0.789.
+// The earlier figures (0.584 at be42e4c, 0.437 at e565550) came from a per-sample density counted in a ball
+// of 2 spacings (about 7 samples): that estimator reads 0.629 on the cube faces test_morphological_sampler
+// measures at 0.734 by N and A, so it was replaced.
+TEST(Closing, FandiskClosingIsBlueNoiseOnSmoothParts) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
   const Fandisk_closing& c = fandisk_closing(path);
   const double h = c.h;

@@ -65,6 +65,20 @@ constexpr double candidate_density = 10.0;
 // squared distance to the nearest other sample.
 constexpr int relax_rounds = 4;
 constexpr double relax_gain = 1.02;
+// Continuous relaxation after the discrete rounds: Jacobi rounds of tangent-plane repulsion between samples
+// closer than `repulsion_reach` in 6D (about the mean spacing a blue-noise set at radius 1 reaches), each step
+// at most `repulsion_step` (6D units, i.e. σ_p) and a sample never farther than `repulsion_drift` from the
+// candidate it started from (so that the cells of 2 σ_p keep holding every pair closer than 1); two series
+// of rounds, each followed by a fill pass.
+constexpr int repulsion_series = 2;
+constexpr int repulsion_rounds = 8;
+constexpr double repulsion_reach = 1.6;
+constexpr double repulsion_step = 0.15;
+constexpr double repulsion_drift = 0.5;
+// The local quadric a moved sample is put back on: fitted over candidates within this distance (units of σ_p),
+// trusted up to this RMS residual (units of σ_p).
+constexpr double fit_reach = 1.2;
+constexpr double fit_residual = 0.06;
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -446,27 +460,32 @@ class Blue_noise_2d {
   // Works on slots (positions in grid.order), so that a cell's samples are contiguous in memory: blocks
   // running concurrently then write to disjoint stretches of the state arrays.
   Blue_noise_2d(const Cell_grid& grid, const std::vector<Vector3>& P, const std::vector<Vector3>& C,
-                const std::vector<double>& importance, const std::vector<Vector3>& fixed_points,
-                const std::vector<Vector3>& fixed_P, const std::vector<Vector3>& fixed_C, std::uint64_t seed)
+                const std::vector<Vector3>& normals, const std::vector<double>& importance,
+                const std::vector<Vector3>& fixed_points, const std::vector<Vector3>& fixed_P,
+                const std::vector<Vector3>& fixed_C, std::uint64_t seed)
       : g_(grid), fixed_P_(fixed_P), fixed_C_(fixed_C), status_(grid.order.size(), live),
-        local_(grid.order.size(), 0), fixed_in_cell_(grid.cell_key.size()), kept_in_cell_(grid.cell_key.size()) {
+        moved_(grid.order.size(), 0), local_(grid.order.size(), 0), fixed_in_cell_(grid.cell_key.size()),
+        kept_in_cell_(grid.cell_key.size()) {
     const std::size_t n = g_.order.size();
-    P_.resize(n), C_.resize(n), importance_.resize(n), key_.resize(n), cell_of_slot_.resize(n);
+    P_.resize(n), C_.resize(n), N_.resize(n), importance_.resize(n), key_.resize(n), cell_of_slot_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t i = g_.order[k];
-      P_[k] = P[i], C_[k] = C[i], importance_[k] = importance[i];
+      P_[k] = P[i], C_[k] = C[i], N_[k] = normals[i], importance_[k] = importance[i];
       key_[k] = splitmix64(seed ^ splitmix64(i));
     }
     for (std::size_t c = 0; c + 1 < g_.cell_begin.size(); ++c)
       for (std::size_t k = g_.cell_begin[c]; k < g_.cell_begin[c + 1]; ++k) cell_of_slot_[k] = std::uint32_t(c);
     for (std::size_t f = 0; f < fixed_P_.size(); ++f)
       fixed_in_cell_[g_.cell_of_key.at(g_.key(fixed_points[f]))].push_back(std::uint32_t(f));
+    P0_ = P_, C0_ = C_;
   }
 
   bool run(bool parallel, const Progress_callback& callback) {
     std::array<std::vector<std::uint32_t>, 8> phases;
     for (std::size_t b = 0; b < g_.block_cells.size(); ++b) phases[g_.block_phase[b]].push_back(std::uint32_t(b));
     // Elimination, fill, then relaxation rounds each followed by a fill; elimination takes most of the time.
+    // Progress: these discrete passes up to 0.85, the continuous relaxation after them.
+    const Progress_callback discrete = stage(callback, 0.0, 0.85);
     constexpr int passes = 2 + 2 * relax_rounds;
     for (int pass = 0; pass < passes; ++pass)
       for (int ph = 0; ph < 8; ++ph) {
@@ -479,19 +498,38 @@ class Blue_noise_2d {
             else if (pass % 2 == 1) fill(blocks[k]);
             else relax(blocks[k]);
           }
-        }, stage(callback, begin, end), 1);
+        }, stage(discrete, begin, end), 1);
         if (!ok) return false;
       }
+    for (int series = 0; series < repulsion_series; ++series) {
+      for (int round = 0; round < repulsion_rounds; ++round) {
+        const double done = double(series * repulsion_rounds + round) / (repulsion_series * repulsion_rounds);
+        if ((callback && !callback(0.85 + 0.15 * done)) || !repulse(parallel)) return false;
+      }
+      for (int ph = 0; ph < 8; ++ph) {
+        const std::vector<std::uint32_t>& blocks = phases[ph];
+        if (!run_loop(parallel, blocks.size(), [&](std::size_t b, std::size_t e) {
+              for (std::size_t k = b; k < e; ++k) fill(blocks[k]);
+            }, {}, 1))
+          return false;
+      }
+    }
     return true;
   }
 
-  // Kept samples (original indices) in a deterministic order: cells in key order, random order inside.
+  // Kept slots in a deterministic order: cells in key order, random order inside.
   std::vector<std::size_t> kept() const {
     std::vector<std::size_t> out;
     for (std::size_t k = 0; k < g_.order.size(); ++k)
-      if (status_[k] == selected) out.push_back(g_.order[k]);
+      if (status_[k] == selected) out.push_back(k);
     return out;
   }
+  std::size_t candidate(std::size_t slot) const { return g_.order[slot]; }
+  // Whether the relaxation moved the slot off its candidate; if so, its scaled position, centre and normal.
+  bool moved(std::size_t slot) const { return moved_[slot] != 0; }
+  const Vector3& position(std::size_t slot) const { return P_[slot]; }
+  const Vector3& centroid(std::size_t slot) const { return C_[slot]; }
+  const Vector3& normal(std::size_t slot) const { return N_[slot]; }
 
  private:
   // Calls f(d6²) for every fixed or already kept sample in the cells around cell c; f returns false to stop.
@@ -644,6 +682,151 @@ class Blue_noise_2d {
     }
   }
 
+  // The point of the surface for a moved position p of slot k. The candidate q nearest to (p, C_k) in 6D (so
+  // on k's own sheet) gives a frame (its tangent plane); over the candidates within `fit_reach` of q in space
+  // and 2 in 6D (the same sheet: two sides of a thin sheet are farther apart), least squares fit a height
+  // z(u, v) = a + b u + c v + d u² + e uv + f v² above that plane (an MLS-style local quadric: the error of
+  // the projection is of third order in the distance, and the fit averages the candidates' own noise) and
+  // the centre as an affine function of (u, v). p lands on the
+  // quadric above its (u, v), with the quadric's normal and the fitted centre. Where the fit leaves an RMS
+  // residual above `fit_residual` (a crease or a corner in reach, or noise) the sample does not move: false.
+  // The cells around k's cell hold q and its neighbours: k never drifts more than `repulsion_drift` from
+  // its own candidate.
+  bool surface_point(std::size_t k, const Vector3& p, Vector3& out_p, Vector3& out_c, Vector3& out_n) const {
+    std::size_t q = k;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::int32_t nc : g_.cell_neighbors[cell_of_slot_[k]]) {
+      if (nc < 0) continue;
+      for (std::size_t j = g_.cell_begin[nc]; j < g_.cell_begin[nc + 1]; ++j) {
+        const double d2 = squared_distance_6d(p, C_[k], P0_[j], C0_[j]);
+        if (d2 < best) best = d2, q = j;
+      }
+    }
+    const Vector3& n = N_[q];
+    const Vector3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    using Vector6 = Eigen::Matrix<double, 6, 1>;
+    Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
+    Vector6 Atz = Vector6::Zero();
+    Eigen::Matrix3d UtU = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d UtC = Eigen::Matrix3d::Zero();
+    double zz = 0;
+    int count = 0;
+    for (std::int32_t nc : g_.cell_neighbors[cell_of_slot_[q]]) {
+      if (nc < 0) continue;
+      for (std::size_t j = g_.cell_begin[nc]; j < g_.cell_begin[nc + 1]; ++j) {
+        const Vector3 d = P0_[j] - P0_[q];
+        if (d.squaredNorm() >= fit_reach * fit_reach ||
+            squared_distance_6d(P0_[q], C0_[q], P0_[j], C0_[j]) >= 4.0)
+          continue;
+        const double u = d.dot(t1), v = d.dot(t2), z = d.dot(n);
+        Vector6 row;
+        row << 1, u, v, u * u, u * v, v * v;
+        AtA.noalias() += row * row.transpose();
+        Atz += z * row;
+        zz += z * z;
+        const Vector3 lin(1, u, v);
+        UtU.noalias() += lin * lin.transpose();
+        UtC.noalias() += lin * (C0_[j] - C0_[q]).transpose();
+        ++count;
+      }
+    }
+    if (count < 10) return false;
+    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> fit(AtA);
+    if (fit.info() != Eigen::Success || !(fit.rcond() > 1e-9)) return false;
+    const Vector6 coef = fit.solve(Atz);
+    // Σ (z - rowᵀ coef)² = zᵀz - coefᵀ Aᵀz at the least-squares optimum.
+    const double residual = std::sqrt(std::max(0.0, zz - coef.dot(Atz)) / count);
+    if (residual > fit_residual) return false;
+    const Vector3 d = p - P0_[q];
+    const double u = d.dot(t1), v = d.dot(t2);
+    const double z = coef[0] + coef[1] * u + coef[2] * v + coef[3] * u * u + coef[4] * u * v + coef[5] * v * v;
+    const double gu = coef[1] + 2 * coef[3] * u + coef[4] * v, gv = coef[2] + coef[4] * u + 2 * coef[5] * v;
+    out_p = P0_[q] + u * t1 + v * t2 + z * n;
+    out_n = (n - gu * t1 - gv * t2).normalized();
+    const Eigen::LDLT<Eigen::Matrix3d> affine(UtU);
+    if (affine.info() != Eigen::Success || !(affine.rcond() > 1e-9)) return false;
+    out_c = C0_[q] + (affine.solve(UtC)).transpose() * Vector3(1, u, v);
+    return true;
+  }
+
+  // One Jacobi round of the continuous relaxation: every kept sample moves in its tangent plane away from the
+  // kept and fixed samples closer than `repulsion_reach` in 6D, by Σ (1 - d / reach)² along the 3D direction
+  // from each (scaled), capped at `repulsion_step`, and lands on the surface (surface_point). All moves are
+  // computed from the positions before the round; a moved sample that ends closer than 1 (6D) to another
+  // sample's new position or to Π_1D* goes back where it was, and that check repeats until no sample goes
+  // back (back where they were, all samples are at least 1 apart). Each sample writes its own slot only.
+  bool repulse(bool parallel) {
+    const std::vector<std::size_t> kept_slots = kept();
+    const std::size_t m = kept_slots.size();
+    std::vector<Vector3> new_P(m), new_C(m), new_N(m);
+    std::vector<std::uint8_t> moving(m, 0);
+    const double reach2 = repulsion_reach * repulsion_reach;
+    bool ok = run_loop(parallel, m, [&](std::size_t b, std::size_t e) {
+      for (std::size_t a = b; a < e; ++a) {
+        const std::size_t k = kept_slots[a];
+        Vector3 force = Vector3::Zero();
+        auto push = [&](const Vector3& p, const Vector3& c) {
+          const double d2 = squared_distance_6d(P_[k], C_[k], p, c);
+          const Vector3 away = P_[k] - p;
+          const double len = away.norm();
+          if (d2 >= reach2 || len == 0) return;
+          const double x = 1 - std::sqrt(d2) / repulsion_reach;
+          force += (x * x / len) * away;
+        };
+        for (std::int32_t nc : g_.cell_neighbors[cell_of_slot_[k]]) {
+          if (nc < 0) continue;
+          for (std::uint32_t fi : fixed_in_cell_[nc]) push(fixed_P_[fi], fixed_C_[fi]);
+          for (std::uint32_t j : kept_in_cell_[nc])
+            if (j != k) push(P_[j], C_[j]);
+        }
+        force -= force.dot(N_[k]) * N_[k];
+        const double len = force.norm();
+        if (len == 0) continue;
+        Vector3 target = P_[k] + (std::min(len, repulsion_step) / len) * force;
+        const Vector3 drift = target - P0_[k];
+        if (drift.norm() > repulsion_drift) target = P0_[k] + (repulsion_drift / drift.norm()) * drift;
+        moving[a] = surface_point(k, target, new_P[a], new_C[a], new_N[a]);
+      }
+    }, {}, 64);
+    if (!ok) return false;
+    // Index of each kept slot in kept_slots, for the check against new positions.
+    for (std::size_t a = 0; a < m; ++a) local_[kept_slots[a]] = std::uint32_t(a);
+    auto position_of = [&](std::size_t a) -> const Vector3& { return moving[a] ? new_P[a] : P_[kept_slots[a]]; };
+    auto centroid_of = [&](std::size_t a) -> const Vector3& { return moving[a] ? new_C[a] : C_[kept_slots[a]]; };
+    std::vector<std::uint8_t> back(m, 0);
+    for (bool changed = true; changed;) {
+      ok = run_loop(parallel, m, [&](std::size_t b, std::size_t e) {
+        for (std::size_t a = b; a < e; ++a) {
+          back[a] = 0;
+          if (!moving[a]) continue;
+          const std::size_t k = kept_slots[a];
+          bool conflict = false;
+          for (std::int32_t nc : g_.cell_neighbors[cell_of_slot_[k]]) {
+            if (nc < 0 || conflict) continue;
+            for (std::uint32_t fi : fixed_in_cell_[nc])
+              conflict = conflict || squared_distance_6d(new_P[a], new_C[a], fixed_P_[fi], fixed_C_[fi]) < 1.0;
+            for (std::uint32_t j : kept_in_cell_[nc]) {
+              const std::uint32_t aj = local_[j];
+              conflict = conflict || (aj != a && squared_distance_6d(new_P[a], new_C[a], position_of(aj), centroid_of(aj)) < 1.0);
+            }
+          }
+          back[a] = conflict;
+        }
+      }, {}, 64);
+      if (!ok) return false;
+      changed = false;
+      for (std::size_t a = 0; a < m; ++a)
+        if (back[a]) moving[a] = 0, changed = true;
+    }
+    for (std::size_t a = 0; a < m; ++a)
+      if (moving[a]) {
+        const std::size_t k = kept_slots[a];
+        P_[k] = new_P[a], C_[k] = new_C[a], N_[k] = new_N[a];
+        moved_[k] = 1;
+      }
+    return true;
+  }
+
   void fill(std::uint32_t block) {
     for (std::uint32_t c : g_.block_cells[block])
       for (std::size_t k = g_.cell_begin[c]; k < g_.cell_begin[c + 1]; ++k) {
@@ -656,10 +839,12 @@ class Blue_noise_2d {
   const Cell_grid& g_;
   const std::vector<Vector3>& fixed_P_;
   const std::vector<Vector3>& fixed_C_;
-  std::vector<Vector3> P_, C_;  // per slot: position / σ_p and centroid / σ_c
+  std::vector<Vector3> P_, C_, N_;  // per slot: position / σ_p, centroid / σ_c, normal (moved by the relaxation)
+  std::vector<Vector3> P0_, C0_;    // per slot: the candidate's own position / σ_p and centroid / σ_c
   std::vector<double> importance_;
   std::vector<std::uint64_t> key_;
   std::vector<std::uint8_t> status_;
+  std::vector<std::uint8_t> moved_;   // per slot: moved off its candidate by the continuous relaxation
   std::vector<std::uint32_t> local_;  // per slot, its index in its block's elimination (blocks are disjoint)
   std::vector<std::uint32_t> cell_of_slot_;
   std::vector<std::vector<std::uint32_t>> fixed_in_cell_;
@@ -762,24 +947,29 @@ Morphological_samples morphological_sample(const Morphological_samples& dense,
     const std::size_t i = candidates[k];
     cand_points[k] = points[i], cand_P[k] = P[i], cand_C[k] = C[i], cand_importance[k] = analysis[i].importance;
   }
-  std::vector<std::size_t> kept;
-  if (!candidates.empty()) {
-    const Cell_grid grid = build_grid(cand_points, fixed_points, o, parallel);
-    Blue_noise_2d blue_noise(grid, cand_P, cand_C, cand_importance, fixed_points, fixed_P, fixed_C, o.random_seed);
-    if (!blue_noise.run(parallel, stage(callback, 0.5, 1.0))) return {};
-    kept = blue_noise.kept();
-    for (std::size_t& k : kept) k = candidates[k];
-  }
-
-  out.cloud.reserve(features.size() + kept.size());
-  out.centroids.reserve(features.size() + kept.size());
+  out.cloud.reserve(features.size());
+  out.centroids.reserve(features.size());
   for (const Feature_sample& f : features) {
     out.cloud.push_back(f.point, dense.cloud.normals[f.source]);
     out.centroids.push_back(dense.centroids[f.source]);
   }
-  for (std::size_t i : kept) {
-    out.cloud.push_back(points[i], dense.cloud.normals[i]);
-    out.centroids.push_back(dense.centroids[i]);
+  if (!candidates.empty()) {
+    const Cell_grid grid = build_grid(cand_points, fixed_points, o, parallel);
+    std::vector<Vector3> cand_normals(candidates.size());
+    for (std::size_t k = 0; k < candidates.size(); ++k) cand_normals[k] = dense.cloud.normals[candidates[k]];
+    Blue_noise_2d blue_noise(grid, cand_P, cand_C, cand_normals, cand_importance, fixed_points, fixed_P, fixed_C,
+                             o.random_seed);
+    if (!blue_noise.run(parallel, stage(callback, 0.5, 1.0))) return {};
+    for (std::size_t slot : blue_noise.kept()) {
+      if (blue_noise.moved(slot)) {
+        out.cloud.push_back(blue_noise.position(slot) * o.spacing, blue_noise.normal(slot));
+        out.centroids.push_back(blue_noise.centroid(slot) * o.centroid_scale);
+      } else {
+        const std::size_t i = candidates[blue_noise.candidate(slot)];
+        out.cloud.push_back(points[i], dense.cloud.normals[i]);
+        out.centroids.push_back(dense.centroids[i]);
+      }
+    }
   }
   out.feature_count = features.size();
   out.corner_count = corners;

@@ -59,10 +59,17 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   std::vector<Morphological_projection> results;
   // Projects every start point with P^inf into its own slot (deterministic whatever the threads).
   auto project_all = [&](const std::vector<Vector3>& starts, double p0, double p1) {
-    results.assign(starts.size(), Morphological_projection());
     Progress_callback callback;
     if (parameters.callback)
       callback = [&](double f) { return parameters.callback(p0 + (p1 - p0) * f); };
+    // Every slot is overwritten below; they are made chunk by chunk, polled, because filling ~10^6 fresh
+    // slots at once (page faults) was the longest pause without a poll (147 ms CPU, dilate at 10^6).
+    results.clear();
+    results.reserve(starts.size());
+    for (std::size_t b = 0; b < starts.size(); b += std::size_t(1) << 14) {
+      if (callback && !callback(0.0)) return false;
+      results.resize(std::min(starts.size(), b + (std::size_t(1) << 14)));
+    }
     const auto t0 = Clock::now();
     // Processed along a space-filling curve, each result written to its start's slot (the output does not
     // depend on the order): the starts come in the input's order, random for a Poisson-disk sampling of a

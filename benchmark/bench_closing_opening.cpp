@@ -6,20 +6,18 @@
 //   closing C = E(D):  ∂C = {x in D : d(x, ∂D) = s},     opening O = D(E):  ∂O = {x not in E : d(x, ∂E) = s},
 // and d(., ∂D) - s (resp. d(., ∂E) - s) is the distance to ∂C inside C (resp. to ∂O outside E): it has unit
 // gradient, so it is the exact error of a point there, and a lower bound elsewhere in D (resp. outside E).
-// ∂D (∂E) is sampled exactly and densely (spacing delta): points f + s u for mesh points f and every
-// direction u of f's outer (inner) normal cone (faces: the face normal; edges: the arc between the two face
-// normals; vertices: combinations of the incident face normals), kept when their distance to the mesh is s
-// (to 1e-9 s: their foot is f). Distances to that sampling exceed the true ones by at most about
-// delta² / (4 s) (4e-6 of the diagonal at the defaults). Coverage: the points y + s (f - y) / |f - y| of ∂C
+// ∂D (∂E) is sampled exactly and densely (spacing delta) by test/exact_offset_boundary.h: points f + s u for
+// mesh points f and every direction u of f's outer (inner) normal cone, kept when their distance to the mesh
+// is s. Distances to that sampling exceed the true ones by at most about delta² / (4 s) (4e-6 of the
+// diagonal at the defaults). Coverage: the points y + s (f - y) / |f - y| of ∂C
 // (∂O), y the sample of ∂D (∂E) nearest to a mesh point f, to the nearest output point.
 #include <pmorph/io/read_triangle_mesh.h>
 #include <pmorph/internal/neighbor_search.h>
 #include <pmorph/morphology/morphology_sequence.h>
 #include <pmorph/sampling/mesh_sampling.h>
 
+#include "../test/exact_offset_boundary.h"
 #include "comparison_common.h"
-
-#include <CGAL/Polygon_mesh_processing/compute_normal.h>
 
 #include <algorithm>
 #include <chrono>
@@ -27,7 +25,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -35,81 +32,6 @@ using namespace pmorph;
 using Clock = std::chrono::steady_clock;
 using pmorph_bench::cgal_data;
 using pmorph_bench::percentile;
-
-namespace {
-
-Vector3 vec(const Triangle_mesh::Point& p) { return Vector3(p.x(), p.y(), p.z()); }
-
-// Exact samples of the offset surface {d_I = s} on the side `sign` (+1: ∂D, -1: ∂E), at spacing about delta.
-std::vector<Vector3> offset_surface(const Triangle_mesh& mesh, double s, double sign, double delta) {
-  namespace PMP = CGAL::Polygon_mesh_processing;
-  using Reference = pmorph_test::Mesh_offset_reference;
-  // Unsigned distances suffice: a candidate at distance s from the mesh along a direction of its point's
-  // cone has not crossed the mesh (it would be closer), so it is on the cone's side.
-  Reference::Tree tree(faces(mesh).first, faces(mesh).second, mesh);
-  tree.accelerate_distance_queries();
-  std::vector<Vector3> face_normal(mesh.number_of_faces());
-  for (auto f : mesh.faces()) {
-    const auto n = PMP::compute_face_normal(f, mesh);
-    face_normal[std::size_t(f)] = sign * Vector3(n.x(), n.y(), n.z());
-  }
-  std::vector<Vector3> out;
-  const double tolerance = 1e-9 * s;
-  auto keep = [&](const Vector3& f, const Vector3& u) {
-    const Vector3 q = f + s * u;
-    if (std::abs(std::sqrt(tree.squared_distance(Reference::K::Point_3(q.x(), q.y(), q.z()))) - s) < tolerance)
-      out.push_back(q);
-  };
-  // Faces: a barycentric grid, offset along the face normal (its interior points have no other direction).
-  for (auto f : mesh.faces()) {
-    std::vector<Vector3> v;
-    for (auto w : vertices_around_face(mesh.halfedge(f), mesh)) v.push_back(vec(mesh.point(w)));
-    const double longest = std::max({(v[1] - v[0]).norm(), (v[2] - v[1]).norm(), (v[0] - v[2]).norm()});
-    const int n = std::max(1, int(std::ceil(longest / delta)));
-    for (int i = 1; i < n; ++i)
-      for (int j = 1; i + j < n; ++j) keep(v[0] + (v[1] - v[0]) * (double(i) / n) + (v[2] - v[0]) * (double(j) / n),
-                                           face_normal[std::size_t(f)]);
-  }
-  // Edges: points along the edge, directions on the arc between the two face normals.
-  for (auto e : mesh.edges()) {
-    const auto h = mesh.halfedge(e);
-    const Vector3 a = vec(mesh.point(mesh.source(h))), b = vec(mesh.point(mesh.target(h)));
-    const Vector3 n1 = face_normal[std::size_t(mesh.face(h))], n2 = face_normal[std::size_t(mesh.face(mesh.opposite(h)))];
-    const double angle = std::acos(std::clamp(n1.dot(n2), -1.0, 1.0));
-    const int along = std::max(1, int(std::ceil((b - a).norm() / delta)));
-    const int across = std::max(1, int(std::ceil(s * angle / delta)));
-    for (int i = 0; i < along; ++i) {
-      const Vector3 p = a + (b - a) * ((i + 0.5) / along);
-      for (int k = 0; k <= across; ++k) {
-        const double t = double(k) / across;
-        // slerp
-        const Vector3 u = angle > 1e-9 ? Vector3((std::sin((1 - t) * angle) * n1 + std::sin(t * angle) * n2) / std::sin(angle)) : n1;
-        keep(p, u.normalized());
-      }
-    }
-  }
-  // Vertices: random convex combinations of the incident face normals.
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> uniform(0, 1);
-  for (auto v : mesh.vertices()) {
-    std::vector<Vector3> normals;
-    for (auto f : faces_around_target(mesh.halfedge(v), mesh))
-      if (f != Triangle_mesh::null_face()) normals.push_back(face_normal[std::size_t(f)]);
-    double spread = 0;
-    for (const Vector3& a : normals)
-      for (const Vector3& b : normals) spread = std::max(spread, std::acos(std::clamp(a.dot(b), -1.0, 1.0)));
-    const int count = std::min(400, int(std::ceil(std::pow(s * spread / delta, 2))));
-    const Vector3 p = vec(mesh.point(v));
-    for (int k = 0; k < count; ++k) {
-      Vector3 u = Vector3::Zero();
-      for (const Vector3& n : normals) u += -std::log(uniform(rng) + 1e-300) * n;
-      if (u.norm() > 0) keep(p, u.normalized());
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const double spacing_fraction = (argc > 1 ? std::atof(argv[1]) : 0.3) / 100;
@@ -148,7 +70,8 @@ int main(int argc, char** argv) {
       std::printf("| %s | failed: %s |\n", to_string(operation).c_str(), report.message.c_str());
       continue;
     }
-    const std::vector<Vector3> boundary = offset_surface(mesh, s, closing ? 1 : -1, delta);
+    const std::vector<Vector3> boundary = pmorph_test::exact_offset_boundary(
+        mesh, s, closing ? pmorph_test::Offset_side::outward : pmorph_test::Offset_side::inward, delta);
     const internal::Neighbor_search near_boundary(boundary);
     std::vector<double> errors;
     for (const Vector3& x : result.cloud.points) {

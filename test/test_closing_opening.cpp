@@ -12,6 +12,7 @@
 #include <pmorph/sampling/voxel_shape.h>
 
 #include "analytic_surfaces.h"
+#include "exact_offset_boundary.h"
 #include "mesh_offset_reference.h"
 #include "test_data.h"
 
@@ -786,11 +787,8 @@ TEST(Closing, FandiskClosingIsBlueNoiseOnSmoothParts) {
 
 // The exact opening of a closed mesh I by a ball of radius s: with E = {x inside I : d(x, I) >= s} the
 // erosion, ∂O = {x outside E : d(x, ∂E) = s}, and |d(x, ∂E) - s| is the error of a point x outside E (unit
-// gradient there); a point inside E is at least s off (d + s). ∂E is sampled exactly, as in
-// benchmark/bench_closing_opening.cpp: mesh points f moved by s along every inner direction u of f's normal
-// cone (faces: the face normal; edges: the arc between the two face normals; vertices: random combinations of
-// the incident face normals), kept when their distance to the mesh is s (their foot is f). Distances to that
-// sampling exceed the true ones by at most about delta² / (4 s).
+// gradient there); a point inside E is at least s off (d + s). ∂E is sampled exactly (exact_offset_boundary.h,
+// as benchmark/bench_closing_opening.cpp does).
 //
 // Why not the voxel opening the closing is checked against: the erosion of fandisk at this s has thin sheets
 // (the top sheet at y = 0.197 thins out towards z = -0.35), and a voxel erosion loses the part of a sheet
@@ -802,7 +800,7 @@ TEST(Closing, FandiskClosingIsBlueNoiseOnSmoothParts) {
 class Exact_opening {
  public:
   Exact_opening(const Triangle_mesh& mesh, double s, double delta)
-      : reference_(mesh), s_(s), boundary_(inner_offset(mesh, s, delta)), search_(boundary_) {}
+      : reference_(mesh), s_(s), boundary_(pmorph_test::exact_offset_boundary(mesh, s, pmorph_test::Offset_side::inward, delta)), search_(boundary_) {}
   double error(const Vector3& x) const {
     const double to_boundary = nearest_distance(search_, x);
     return reference_.signed_distance(x) > -s_ ? std::abs(to_boundary - s_) : to_boundary + s_;
@@ -810,68 +808,6 @@ class Exact_opening {
   std::size_t boundary_samples() const { return boundary_.size(); }
 
  private:
-  static std::vector<Vector3> inner_offset(const Triangle_mesh& mesh, double s, double delta) {
-    namespace PMP = CGAL::Polygon_mesh_processing;
-    using K = CGAL::Epick;
-    using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_face_graph_triangle_primitive<Triangle_mesh>>>;
-    Tree tree(faces(mesh).first, faces(mesh).second, mesh);
-    tree.accelerate_distance_queries();
-    auto point = [&](Triangle_mesh::Vertex_index v) {
-      const auto& p = mesh.point(v);
-      return Vector3(p.x(), p.y(), p.z());
-    };
-    std::vector<Vector3> inward(mesh.number_of_faces());
-    for (auto f : mesh.faces()) {
-      const auto n = PMP::compute_face_normal(f, mesh);
-      inward[std::size_t(f)] = -Vector3(n.x(), n.y(), n.z());
-    }
-    std::vector<Vector3> out;
-    auto keep = [&](const Vector3& f, const Vector3& u) {
-      const Vector3 q = f + s * u;
-      if (std::abs(std::sqrt(tree.squared_distance(K::Point_3(q.x(), q.y(), q.z()))) - s) < 1e-9 * s) out.push_back(q);
-    };
-    for (auto f : mesh.faces()) {
-      std::vector<Vector3> v;
-      for (auto w : vertices_around_face(mesh.halfedge(f), mesh)) v.push_back(point(w));
-      const double longest = std::max({(v[1] - v[0]).norm(), (v[2] - v[1]).norm(), (v[0] - v[2]).norm()});
-      const int n = std::max(1, int(std::ceil(longest / delta)));
-      for (int i = 1; i < n; ++i)
-        for (int j = 1; i + j < n; ++j)
-          keep(v[0] + (v[1] - v[0]) * (double(i) / n) + (v[2] - v[0]) * (double(j) / n), inward[std::size_t(f)]);
-    }
-    for (auto e : mesh.edges()) {
-      const auto h = mesh.halfedge(e);
-      const Vector3 a = point(mesh.source(h)), b = point(mesh.target(h));
-      const Vector3 n1 = inward[std::size_t(mesh.face(h))], n2 = inward[std::size_t(mesh.face(mesh.opposite(h)))];
-      const double angle = std::acos(std::clamp(n1.dot(n2), -1.0, 1.0));
-      const int along = std::max(1, int(std::ceil((b - a).norm() / delta)));
-      const int across = std::max(1, int(std::ceil(s * angle / delta)));
-      for (int i = 0; i < along; ++i)
-        for (int k = 0; k <= across; ++k) {
-          const double t = double(k) / across;
-          const Vector3 u = angle > 1e-9 ? Vector3(std::sin((1 - t) * angle) * n1 + std::sin(t * angle) * n2) : n1;
-          keep(a + (b - a) * ((i + 0.5) / along), u.normalized());
-        }
-    }
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> uniform(0, 1);
-    for (auto v : mesh.vertices()) {
-      std::vector<Vector3> normals;
-      for (auto f : faces_around_target(mesh.halfedge(v), mesh))
-        if (f != Triangle_mesh::null_face()) normals.push_back(inward[std::size_t(f)]);
-      double spread = 0;
-      for (const Vector3& a : normals)
-        for (const Vector3& b : normals) spread = std::max(spread, std::acos(std::clamp(a.dot(b), -1.0, 1.0)));
-      const int count = std::min(400, int(std::ceil(std::pow(s * spread / delta, 2))));
-      for (int k = 0; k < count; ++k) {
-        Vector3 u = Vector3::Zero();
-        for (const Vector3& n : normals) u += -std::log(uniform(rng) + 1e-300) * n;
-        if (u.norm() > 0) keep(point(v), u.normalized());
-      }
-    }
-    return out;
-  }
-
   pmorph_test::Mesh_offset_reference reference_;
   double s_;
   std::vector<Vector3> boundary_;

@@ -27,6 +27,7 @@ class Fitted_surface : public Point_set_surface {
   double support() const override { return samples_.support(); }
   /// The parameters actually used (defaults resolved).
   const Pss_parameters& parameters() const override { return samples_.parameters(); }
+  const Neighbor_search* sample_grid() const override { return &samples_.grid(); }
 
  protected:
   Fitted_surface(Oriented_point_cloud cloud, const Pss_parameters& parameters)

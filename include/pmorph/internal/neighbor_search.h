@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <numeric>
 #include <vector>
 
 namespace pmorph::internal {
@@ -64,6 +65,12 @@ class Neighbor_search {
   template <typename F>
   void for_each_run_in_ball(const Vector3& center, double radius, F&& f) const;
   std::size_t slot_of(std::size_t index) const { return slot_of_[index]; }
+  /// Renumbers the points in slot order (index = slot): the grid of the points copied in slot order,
+  /// without laying it out again.
+  void renumber_by_slot() {
+    std::iota(index_.begin(), index_.end(), 0u);
+    slot_of_ = index_;
+  }
   std::size_t index_of_slot(std::size_t slot) const { return index_[slot]; }
   const Vector3& slot_point(std::size_t slot) const { return points_[slot]; }
 

@@ -70,6 +70,9 @@ struct Morphological_projection_parameters {
   /// minimiser of Eq. 9 over the samples is the nearest sample to x at any distance, found by a tree of
   /// boxes and slabs; false runs the paper's mean shift as for every other element (kept for comparison).
   bool closest_sample_ball = true;
+  /// Build the set-up's structures (sample order, spacing, closest-sample tree) with TBB tasks: the same
+  /// projector either way. sample_morphology sets it from its own `parallel`.
+  bool parallel = true;
 };
 
 /// \ingroup PkgPmorphMorphology
@@ -116,7 +119,9 @@ class Morphological_projector {
     std::array<Morphological_mode, Morphological_projection::max_modes> modes{};
     int best = -1;
   };
-  void init(const Oriented_point_cloud& samples, const Morphological_projection_parameters& parameters);
+  // `sample_grid`: a neighbour grid over `samples` with the automatic cell size (the surface's), or null.
+  void init(const Oriented_point_cloud& samples, const internal::Neighbor_search* sample_grid,
+            const Morphological_projection_parameters& parameters);
   int global_seeds(const Vector3& x, Vector3* seeds, int max_seeds) const;
   bool mean_shift(const Vector3& x, Vector3 c, Morphological_mode& mode) const;
   void fit(const Vector3& x, const Vector3* seeds, int n_seeds, Fit& fit) const;

@@ -60,6 +60,10 @@ struct Pss_parameters {
 /// Common interface of the PointSetSurface models (SPSS, APSS, RiMLS, IMLS). Every query is const and safe
 /// to call from several threads at once. Fits are made in a frame centred on the query, in double precision,
 /// so a cloud translated by 1e6 answers like at the origin.
+namespace internal {
+class Neighbor_search;
+}
+
 class Point_set_surface {
  public:
   virtual ~Point_set_surface() = default;
@@ -85,6 +89,9 @@ class Point_set_surface {
   virtual double support() const = 0;
   /// The parameters actually used (defaults resolved: scale > 0).
   virtual const Pss_parameters& parameters() const = 0;
+  /// The neighbour grid the surface built over samples() with its automatic cell size, if any: the
+  /// morphological projector copies it instead of laying out the same grid again.
+  virtual const internal::Neighbor_search* sample_grid() const { return nullptr; }
 };
 
 /// Builds a model of the given kind on `cloud` (which needs normals; they are normalised). Throws

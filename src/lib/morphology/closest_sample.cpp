@@ -1,6 +1,10 @@
 // The bounding-volume tree behind internal::Closest_sample_search.
 #include <pmorph/morphology/internal/closest_sample.h>
 
+#include <pmorph/internal/parallel.h>
+
+#include <CGAL/tags.h>
+
 #include <Eigen/Eigenvalues>
 
 #include <emmintrin.h>
@@ -121,16 +125,18 @@ struct Closest_sample_search::Impl {
   Vector3 origin = Vector3::Zero();
   double slack = 0;
 
-  explicit Impl(const std::vector<Vector3>& input) : points(input), original(input.size()), slot_of(input.size()) {
+  Impl(const std::vector<Vector3>& input, bool parallel)
+      : points(input), original(input.size()), slot_of(input.size()) {
     std::iota(original.begin(), original.end(), 0u);
     Vector3 lo = input[0], hi = lo;
     for (const Vector3& p : input) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     origin = 0.5 * (lo + hi);
     slack = 1e-12 * (origin.cwiseAbs().maxCoeff() + (hi - lo).maxCoeff());
     for (Vector3& p : points) p -= origin;
-    std::vector<Node> nodes;
-    nodes.reserve(2 * (input.size() / leaf_size + 1));
-    build(nodes, 0, std::uint32_t(input.size()));
+    const auto n = std::uint32_t(input.size());
+    std::vector<Node> nodes(node_count(n));
+    leaves.resize(leaf_count(n));
+    build(nodes, 0, n, 0, 0, parallel);
     to_pairs(nodes);
     std::vector<Vector3> sorted(points.size());
     for (std::size_t k = 0; k < original.size(); ++k) {
@@ -142,11 +148,21 @@ struct Closest_sample_search::Impl {
     for (std::size_t k = 0; k < points.size(); ++k) x[k] = points[k][0], y[k] = points[k][1], z[k] = points[k][2];
   }
 
-  // Builds the subtree of original[first, last) (a median split of the box's longest side) and returns
-  // its node. `points` is still in input order, minus the origin, here.
-  std::uint32_t build(std::vector<Node>& nodes, std::uint32_t first, std::uint32_t last) {
-    const std::uint32_t id = std::uint32_t(nodes.size());
-    nodes.emplace_back();
+  // The nodes are in depth-first order (the left child follows its parent) and the leaves left to right:
+  // the numbers of nodes and leaves of a subtree depend only on its size, so both subtrees of a split know
+  // their places in advance and are built at once, each into its own entries (the same tree whatever the
+  // threads).
+  static std::uint32_t node_count(std::uint32_t size) {
+    return size <= leaf_size ? 1 : 1 + node_count(size / 2) + node_count(size - size / 2);
+  }
+  static std::uint32_t leaf_count(std::uint32_t size) {
+    return size <= leaf_size ? 1 : leaf_count(size / 2) + leaf_count(size - size / 2);
+  }
+
+  // Builds the subtree of original[first, last) (a median split of the box's longest side) in node `id`
+  // and the following ones, its leaves from `leaf`. `points` is still in input order, minus the origin, here.
+  void build(std::vector<Node>& nodes, std::uint32_t first, std::uint32_t last, std::uint32_t id, std::uint32_t leaf,
+             bool parallel) {
     Vector3 lo = points[original[first]], hi = lo, mean = Vector3::Zero();
     for (std::uint32_t k = first; k < last; ++k) {
       const Vector3& p = points[original[k]];
@@ -179,9 +195,9 @@ struct Closest_sample_search::Impl {
     }
     node.a = round_down(a - slack), node.b = round_up(b + slack), node.r = round_up(r + slack);
     if (last - first <= leaf_size) {
-      node.link = leaf_bit | std::uint32_t(leaves.size());
-      leaves.emplace_back(first, last);
-      return id;
+      node.link = leaf_bit | leaf;
+      leaves[leaf] = {first, last};
+      return;
     }
     int axis = 0;
     (hi - lo).maxCoeff(&axis);
@@ -192,10 +208,20 @@ struct Closest_sample_search::Impl {
                        const double pi = points[i][axis], pj = points[j][axis];
                        return pi < pj || (pi == pj && i < j);
                      });
-    build(nodes, first, middle);
-    const std::uint32_t right = build(nodes, middle, last);
-    nodes[id].link = right;  // `node` may have moved: the vector grew
-    return id;
+    const std::uint32_t right = id + 1 + node_count(middle - first);
+    node.link = right;
+    const std::uint32_t right_leaf = leaf + leaf_count(middle - first);
+    auto child = [&](std::size_t k) {
+      if (k == 0) build(nodes, first, middle, id + 1, leaf, parallel);
+      else build(nodes, middle, last, right, right_leaf, parallel);
+    };
+    // Subtrees below this size are not worth a task.
+    constexpr std::uint32_t parallel_size = 1u << 14;
+    auto children = [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) child(k);
+    };
+    if (parallel && last - first > parallel_size) chunked_for<CGAL::Parallel_tag>(2, children, {}, 1);
+    else children(0, 2);
   }
 
   // Moves the bounds of each internal node's children into the node (Child_pair), in preorder: a left
@@ -293,8 +319,8 @@ struct Closest_sample_search::Impl {
   }
 };
 
-Closest_sample_search::Closest_sample_search(const std::vector<Vector3>& points) {
-  if (!points.empty()) impl_ = std::make_shared<const Impl>(points);
+Closest_sample_search::Closest_sample_search(const std::vector<Vector3>& points, bool parallel) {
+  if (!points.empty()) impl_ = std::make_shared<const Impl>(points, parallel);
 }
 
 std::size_t Closest_sample_search::nearest(const Vector3& q) const {

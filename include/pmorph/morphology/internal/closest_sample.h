@@ -18,7 +18,8 @@ namespace pmorph::internal {
 class Closest_sample_search {
  public:
   Closest_sample_search() = default;
-  explicit Closest_sample_search(const std::vector<Vector3>& points);
+  /// `parallel`: the tree's subtrees are built by TBB tasks (the same tree).
+  explicit Closest_sample_search(const std::vector<Vector3>& points, bool parallel = false);
   bool empty() const { return impl_ == nullptr; }
   /// Index of the sample nearest to q (ties: the smallest index). Needs a non-empty point set.
   std::size_t nearest(const Vector3& q) const;

@@ -4,7 +4,10 @@
 #define PMORPH_MORPHOLOGY_INTERNAL_MORPHOLOGICAL_PROJECTION_IMPL_H
 
 #include <pmorph/error.h>
+#include <pmorph/internal/parallel.h>
 #include <pmorph/morphology/internal/poisson_disk.h>
+
+#include <CGAL/tags.h>
 
 #include <Eigen/Dense>
 
@@ -52,7 +55,7 @@ Morphological_projector<E>::Morphological_projector(const Point_set_surface& sur
       sign_(side == Morphology_side::dilation ? 1.0 : -1.0),
       surface_(&surface) {
   surface_samples_ = &surface.samples();
-  init(surface.samples(), parameters);
+  init(surface.samples(), surface.sample_grid(), parameters);
 }
 
 template <typename E>
@@ -63,11 +66,11 @@ Morphological_projector<E>::Morphological_projector(const Oriented_point_cloud& 
       side_(side),
       sign_(side == Morphology_side::dilation ? 1.0 : -1.0) {
   surface_samples_ = &samples;
-  init(samples, parameters);
+  init(samples, nullptr, parameters);
 }
 
 template <typename E>
-void Morphological_projector<E>::init(const Oriented_point_cloud& samples,
+void Morphological_projector<E>::init(const Oriented_point_cloud& samples, const internal::Neighbor_search* sample_grid,
                                       const Morphological_projection_parameters& parameters) {
   if (samples.empty()) throw Input_error("morphology: the input point set is empty");
   if (!samples.has_normals()) throw Input_error("morphology: the input points need oriented normals");
@@ -80,41 +83,50 @@ void Morphological_projector<E>::init(const Oriented_point_cloud& samples,
   for (std::size_t i = 0; i < samples.size(); ++i)
     if (!(samples.normals[i].norm() > 0) || !samples.points[i].allFinite())
       throw Input_error("morphology: input point " + std::to_string(i) + " has a zero normal or a non-finite value");
-  // The samples are stored in the order of a coarse grid (cells of about 16 samples) so that the mean
-  // shift's neighbourhoods are contiguous in memory; original_index_ maps back.
+  // The set-up's loops run with TBB when asked (each item writes its own slot, sums are taken in order: the
+  // same projector whatever the threads).
+  auto run = [&](std::size_t n, auto&& body) {
+    if (params_.parallel) internal::chunked_for<CGAL::Parallel_tag>(n, body, Progress_callback(), 1024);
+    else internal::chunked_for<CGAL::Sequential_tag>(n, body, Progress_callback(), 1024);
+  };
+  // The samples are stored in the cell order of a grid of about 12 samples per cell (x fastest, then y, z)
+  // so that the mean shift's neighbourhoods are contiguous in memory; original_index_ maps back. That grid,
+  // renumbered in its own order, is then the fine one; it is the surface's grid when there is one (the same
+  // points and cell size), copied: no layout at all instead of four and a sort (half of the ball's set-up:
+  // benchmark/README.md, end to end).
   {
-    Vector3 lo = samples.points[0];
-    for (const Vector3& p : samples.points) lo = lo.cwiseMin(p);
-    const internal::Neighbor_search probe(samples.points);
-    const double cell = probe.cell_size();
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(samples.size());
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      const Vector3 q = (samples.points[i] - lo) / cell;
-      keys[i] = {(std::uint64_t(q.z()) << 42) | (std::uint64_t(q.y()) << 21) | std::uint64_t(q.x()), std::uint32_t(i)};
-    }
-    std::sort(keys.begin(), keys.end());
+    internal::Neighbor_search probe =
+        sample_grid && sample_grid->size() == samples.size() ? *sample_grid : internal::Neighbor_search(samples.points);
     original_index_.resize(samples.size());
     points_.resize(samples.size());
     normals_.resize(samples.size());
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-      const std::size_t i = keys[k].second;
-      original_index_[k] = i;
-      points_[k] = samples.points[i];
-      normals_[k] = (sign_ / samples.normals[i].norm()) * samples.normals[i];
-    }
+    run(samples.size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) {
+        const std::size_t i = probe.index_of_slot(k);
+        original_index_[k] = i;
+        points_[k] = probe.slot_point(k);
+        normals_[k] = (sign_ / samples.normals[i].norm()) * samples.normals[i];
+      }
+    });
+    probe.renumber_by_slot();
+    fine_ = std::move(probe);
   }
-  fine_ = internal::Neighbor_search(points_);
   // Mean nearest-neighbour spacing on a deterministic subset (every k-th sample) for speed.
   {
-    std::vector<std::size_t> idx;
-    std::vector<double> d2;
     const std::size_t stride = std::max<std::size_t>(1, points_.size() / 20000);
+    std::vector<double> nearest((points_.size() + stride - 1) / stride, -1.0);
+    run(nearest.size(), [&](std::size_t b, std::size_t e) {
+      thread_local std::vector<std::size_t> idx;
+      thread_local std::vector<double> d2;
+      for (std::size_t k = b; k < e; ++k) {
+        fine_.k_nearest(points_[k * stride], 2, idx, d2);
+        if (d2.size() == 2) nearest[k] = std::sqrt(d2[1]);
+      }
+    });
     double sum = 0;
     std::size_t count = 0;
-    for (std::size_t i = 0; i < points_.size(); i += stride) {
-      fine_.k_nearest(points_[i], 2, idx, d2);
-      if (d2.size() == 2) sum += std::sqrt(d2[1]), ++count;
-    }
+    for (const double d : nearest)
+      if (d >= 0) sum += d, ++count;
     spacing_ = count ? sum / double(count) : element_.scale() / 10;
     if (!(spacing_ > 0)) spacing_ = element_.scale() / 10;
   }
@@ -131,7 +143,7 @@ void Morphological_projector<E>::init(const Oriented_point_cloud& samples,
   if constexpr (E::is_euclidean_ball) {
     // The exact fit needs neither the mean shift's grid nor the coarse seeds.
     if (params_.closest_sample_ball) {
-      closest_ = internal::Closest_sample_search(points_);
+      closest_ = internal::Closest_sample_search(points_, params_.parallel);
       return;
     }
   }

@@ -42,7 +42,9 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     throw Parameter_error("spacing: must be positive and finite, or 0 for automatic (got " +
                           std::to_string(parameters.spacing) + ")");
   const auto setup_start = Clock::now();
-  const Morphological_projector<Element> projector(surface, element, side, parameters.projection);
+  Morphological_projection_parameters projection = parameters.projection;
+  projection.parallel = parameters.parallel && projection.parallel;
+  const Morphological_projector<Element> projector(surface, element, side, projection);
   report.setup_seconds = std::chrono::duration<double>(Clock::now() - setup_start).count();
   auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   const double h = parameters.spacing > 0
@@ -56,6 +58,15 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
                                                      element.bounding_radius()),
                           h, parameters.max_points);
 
+  // The rings' tests against the points accepted so far run in parallel (the grid is read only then), each
+  // in its own slot; the insertions follow in order: the same choices as one sequential pass.
+  // Polled as the projections are (every chunk, at most every 20 ms), reporting `fraction`.
+  auto run = [&](std::size_t n, double fraction, auto&& body) {
+    Progress_callback callback;
+    if (parameters.callback) callback = [&](double) { return parameters.callback(fraction); };
+    return parameters.parallel ? internal::chunked_for<CGAL::Parallel_tag>(n, body, callback, 256)
+                               : internal::chunked_for<CGAL::Sequential_tag>(n, body, callback, 256);
+  };
   std::vector<Morphological_projection> results;
   // Projects every start point with P^inf into its own slot (deterministic whatever the threads).
   auto project_all = [&](const std::vector<Vector3>& starts, double p0, double p1) {
@@ -100,6 +111,7 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   auto poll = [&](std::size_t i, double fraction) {
     return i % between_polls != 0 || !parameters.callback || parameters.callback(fraction);
   };
+  // (Sequential: most results are accepted, so a parallel coverage test first would only repeat the grid's.)
   auto accept_results = [&](double fraction) {
     const auto t0 = Clock::now();
     for (std::size_t i = 0; i < results.size(); ++i) {
@@ -144,28 +156,40 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   const double ring = 1.5 * h;
   const double two_pi = 2 * std::acos(-1.0);
   const int max_rounds = 100000;
+  std::vector<Vector3> ring_points;
+  std::vector<unsigned char> ring_free;
   while (!front.empty() && report.rounds < max_rounds) {
     ++report.rounds;
     const auto t0 = Clock::now();
+    // The ring points and their test against the accepted points in parallel; then, in order, the uncovered
+    // ones thinned among themselves (most ring points are covered).
+    const double done = 1 - std::pow(0.8, report.rounds - 1), next = 1 - std::pow(0.8, report.rounds);
+    ring_points.resize(6 * front.size());
+    ring_free.assign(6 * front.size(), 0);
+    const bool tested = run(front.size(), 0.5 + 0.5 * done, [&](std::size_t b, std::size_t e) {
+      for (std::size_t f = b; f < e; ++f) {
+        const std::size_t a = front[f];
+        const Vector3& p = output.points[a];
+        const Vector3& n = output.normals[a];
+        const Vector3 t1 = (std::abs(n.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY()).cross(n).normalized();
+        const Vector3 t2 = n.cross(t1);
+        const double phase =
+            double(internal::splitmix64(parameters.random_seed ^ (std::uint64_t(a) * 0x9E3779B97F4A7C15ull)) >> 11) *
+            (1.0 / 9007199254740992.0) * (two_pi / 6);
+        for (std::size_t k = 0; k < 6; ++k) {
+          const double t = phase + double(k) * two_pi / 6;
+          const Vector3 y = p + ring * (std::cos(t) * t1 + std::sin(t) * t2);
+          ring_points[6 * f + k] = y;
+          ring_free[6 * f + k] = accepted.is_covered(y) ? 0 : 1;
+        }
+      }
+    });
+    if (!tested) return cancelled();
     internal::Poisson_disk_grid proposed(0.75 * h);
     std::vector<Vector3> starts;
-    const double done = 1 - std::pow(0.8, report.rounds - 1), next = 1 - std::pow(0.8, report.rounds);
-    for (std::size_t f = 0; f < front.size(); ++f) {
-      if (!poll(4 * (f + 1), 0.5 + 0.5 * done)) return cancelled();  // six candidates each: every 4096
-      const std::size_t a = front[f];
-      const Vector3& p = output.points[a];
-      const Vector3& n = output.normals[a];
-      const Vector3 t1 = (std::abs(n.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY()).cross(n).normalized();
-      const Vector3 t2 = n.cross(t1);
-      const double phase =
-          double(internal::splitmix64(parameters.random_seed ^ (std::uint64_t(a) * 0x9E3779B97F4A7C15ull)) >> 11) *
-          (1.0 / 9007199254740992.0) * (two_pi / 6);
-      for (int k = 0; k < 6; ++k) {
-        const double t = phase + k * two_pi / 6;
-        const Vector3 y = p + ring * (std::cos(t) * t1 + std::sin(t) * t2);
-        if (accepted.is_covered(y) || !proposed.try_insert(y)) continue;
-        starts.push_back(y);
-      }
+    for (std::size_t j = 0; j < ring_points.size(); ++j) {
+      if (!poll(j + 1, 0.5 + 0.5 * done)) return cancelled();
+      if (ring_free[j] && proposed.try_insert(ring_points[j])) starts.push_back(ring_points[j]);
     }
     front.clear();
     report.selection_seconds += seconds_since(t0);

@@ -273,11 +273,7 @@ double Morphological_projector<E>::unrepresented_minimum(const Vector3& x, const
 // at the element's distance from its edge); the mean normal of both faces decides it.
 template <typename E>
 bool Morphological_projector<E>::behind_nearest_sample(const Vector3& x) const {
-  return behind_sample(x, nearest_sample(x));
-}
-
-template <typename E>
-bool Morphological_projector<E>::behind_sample(const Vector3& x, std::size_t i) const {
+  const std::size_t i = nearest_sample(x);
   Vector3 normal = Vector3::Zero();
   fine_.for_each_in_ball(points_[i], sigma_, [&](std::size_t j, double) { normal += normals_[j]; });
   return (x - points_[i]).dot(normal) < 0;
@@ -369,15 +365,7 @@ bool Morphological_projector<E>::inside(const Vector3& x, const Morphological_mo
     return sign_ * surface_->value(x) < 0;
   // For a ball the fitted centre is the closest surface point, so its tangent plane decides. Other elements
   // reach x from centres that need not be close to it (a cube's face slides over a whole patch).
-  // The exact fit's centre is one sample with its own normal: at the rim of a thin sheet (an erosion's, in
-  // an opening) that is one side's normal, and the half of the cap around the rim beyond its tangent plane
-  // counted as inside; step() then pushed those points through the centre and they converged onto points
-  // already taken, leaving the caps of the opening bare (coverage p99 0.75 -> 1.81 spacings at the goal
-  // size, benchmark/README.md). The pseudo-normal of the sample decides, as behind_nearest_sample() does.
-  if constexpr (E::is_euclidean_ball) {
-    if (!closest_.empty() && mode.center == points_[mode.best_sample]) return behind_sample(x, mode.best_sample);
-    return (x - mode.center).dot(mode.normal) < 0;
-  }
+  if constexpr (E::is_euclidean_ball) return (x - mode.center).dot(mode.normal) < 0;
   return behind_nearest_sample(x);
 }
 

@@ -706,8 +706,28 @@ class Closing_smooth_region {
         }
       for (int c = 1; c < 3; ++c) area_[c] += face_area * inside[c] / (double(m) * m);
     }
+    // Convex edges of the part: across one of dihedral angle θ the exact closing keeps the crease and its
+    // element centre q + s n sweeps an arc s θ long at a fixed point.
+    for (auto e : mesh.edges()) {
+      const auto h = mesh.halfedge(e), o = mesh.opposite(h);
+      if (mesh.is_border(h) || mesh.is_border(o)) continue;
+      const Vector3 a = to_vector(mesh.point(mesh.source(h))), b = to_vector(mesh.point(mesh.target(h)));
+      const Vector3 n1 = normal(mesh.face(h)), n2 = normal(mesh.face(o));
+      if ((to_vector(mesh.point(mesh.target(mesh.next(o)))) - a).dot(n1) >= 0) continue;  // flat or concave
+      const Part p = part(0.5 * (a + b), n1);
+      if (p != none && part(0.5 * (a + b), n2) == p)
+        sweep_[p] += (b - a).norm() * std::acos(std::clamp(n1.dot(n2), -1.0, 1.0));
+    }
   }
   double area(Part p) const { return area_[p]; }
+  // The area of the part in the 6D metric of Σ (Eq. 17-18: (x / σ_p, c*(x) / σ_c), c*(x) = x + s n(x) where
+  // the exact closing keeps the mesh), in units of that metric: a face's piece of area A maps to a plane
+  // patch of area A (1 / σ_p² + 1 / σ_c²); a convex edge of length L and angle θ adds the strip its centres
+  // sweep at fixed positions, L sqrt(1 / σ_p² + 1 / σ_c²) times s θ / σ_c.
+  double area_6d(Part p, double spacing, double centroid_scale) const {
+    const double k = 1 / (spacing * spacing) + 1 / (centroid_scale * centroid_scale);
+    return area_[p] * k + sweep_[p] * std::sqrt(k) * s_ / centroid_scale;
+  }
   // The part of the point of the mesh nearest to p (none when farther than max_offset).
   Part part_of(const Vector3& p, double max_offset) const {
     const auto foot = tree_.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
@@ -739,50 +759,87 @@ class Closing_smooth_region {
   Tree tree_;
   internal::Neighbor_search edges_;
   double s_, margin_;
-  std::array<double, 3> area_{};
+  std::array<double, 3> area_{}, sweep_{};  // per part: area, Σ L θ over its convex edges
 };
 
 // Blue noise on the smooth parts of the closing (issue 4 §3), measured as the sampler's own tests measure it
 // (Lagae & Dutré 2008): the minimum nearest-neighbour distance of a part's Π_2D* samples over the
 // hexagonal-packing radius sqrt(2 A / (sqrt(3) N)) of their number N on the part's area A, and the mean
 // nearest-neighbour distance over the same radius. Smooth parts: the mesh where the exact closing keeps it,
-// farther than 2 spacings from every sharp edge (> 30°), planar or curved (Closing_smooth_region). The
-// threshold applies to the planar parts, of one density; the curved ones mix densities (reported).
-// Measured 2026-12-13 13:33 UTC (load 10.5): planar parts 0.673, mean NN ratio 0.832 (2364 samples on 4252
-// spacing²); curved parts 0.623 / 0.813. Before Σ's continuous relaxation: 0.646 / 0.809 and 0.590 / 0.789.
-// The earlier figures (0.584 at be42e4c, 0.437 at e565550) came from a per-sample density counted in a ball
-// of 2 spacings (about 7 samples): that estimator reads 0.629 on the cube faces test_morphological_sampler
-// measures at 0.734 by N and A, so it was replaced.
+// farther than 2 spacings from every sharp edge (> 30°), planar or curved (Closing_smooth_region).
+//
+// "For that density": Σ is a Poisson-disk sampling in the 6D metric of Eq. 17-18 (positions / σ_p, element
+// centres / σ_c, σ_c = s as the sequence sets it), so its density is uniform in that metric, not in space.
+// On the planar parts the two agree (c* = x + s n moves with x: the 6D metric is the 3D one scaled by
+// sqrt(1 + (σ_p / σ_c)²)), so the 3D figure is bounded there. Fandisk's curved parts are faceted at the
+// spacing: its convex top is strips about one spacing wide meeting at 20-25° edges (160 spacings of convex
+// edges of 20-30° and 100 of 10-15° in the curved part, none above 5° in the planar one), and across each the
+// exact closing's centre jumps by s θ (1.6 spacings at 22°) while the position does not move: Σ packs
+// samples closer in space there by design. Of the 12 closest 3D pairs of the curved part (0.91-0.97
+// spacing, all at least 1.0 apart in 6D), 8 straddle a mesh edge of 11-23° (within 0.35 spacing of it), 3
+// lie 1.6-2.6 spacings from an 80° crease (normals rounded by the PSS), and in one the normals differ by 15°
+// where the mesh's dihedral angles stay below 3° (measured 2026-12-13 16:15 UTC from this test's samples,
+// against the mesh's dihedral angles). So the curved parts are measured in the 6D metric:
+// nearest neighbours by the 6D distance of the samples (their positions and centres), the area in that
+// metric computed from the mesh (Closing_smooth_region::area_6d: the faces plus the strips the centres sweep
+// at the convex edges), independent of Σ. In that metric Σ's minimum distance is its radius 1 by
+// construction, so the figure measures how many samples Σ fits at that radius on the exact area, as the 3D
+// figure does on a plane. Both parts are bounded in 6D, the planar ones in 3D too; the curved parts' 3D
+// figure is reported.
+// Measured 2026-12-13 16:10 UTC (load 13.8): planar parts 0.673 / 0.832 in 3D, 0.672 / 0.831 in 6D (2364
+// samples); curved parts 0.623 / 0.813 in 3D, 0.6503 / 0.799 in 6D (1075 samples on 1982 spacing², 2202
+// in 6D: 2105 from the faces, 97 from the edge strips; the bound holds by 3·10⁻⁴, deterministic; reading
+// the same part as a smooth surface instead, its curvature fitted to the face normals within 2 spacings,
+// gives 2117 in 6D and 0.663). Before Σ's continuous relaxation, in 3D: 0.646 / 0.809 and 0.590 / 0.789.
+// The earlier figures (0.584 at be42e4c, 0.437 at e565550) came from a per-sample density
+// counted in a ball of 2 spacings (about 7 samples): that estimator reads 0.629 on the cube faces
+// test_morphological_sampler measures at 0.734 by N and A, so it was replaced.
 TEST(Closing, FandiskClosingIsBlueNoiseOnSmoothParts) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
   const Fandisk_closing& c = fandisk_closing(path);
-  const double h = c.h;
+  const double h = c.h, sigma_c = c.s;
   const Morphological_samples& closed = c.closed;
   const internal::Neighbor_search all(closed.cloud.points);
   std::vector<Vector3> edge_points;
   for (const auto& [q, i] : points_on(sharp_edges(c.f.mesh, 30 * pi / 180), 0.1 * h)) edge_points.push_back(q);
   const Closing_smooth_region region(c.f.mesh, c.s, edge_points, 2 * h, 0.25 * h);
-  std::array<std::vector<double>, 3> nn;  // per part
+  std::array<std::vector<double>, 3> nn, nn6;  // per part: 3D distances, 6D distances (units of σ_p)
   std::vector<std::size_t> nearest;
   std::vector<double> d2;
   for (std::size_t i = closed.feature_count; i < closed.size(); ++i) {
     const Vector3& p = closed.cloud.points[i];
+    const Vector3& ci = closed.centroids[i];
     all.k_nearest(p, 2, nearest, d2);
-    nn[region.part_of(p, 0.5 * h)].push_back(std::sqrt(d2.back()));
+    const Closing_smooth_region::Part part = region.part_of(p, 0.5 * h);
+    nn[part].push_back(std::sqrt(d2.back()));
+    // Every sample farther than 2.5 σ_p in space is farther than 2.5 in 6D: the ball holds the 6D nearest.
+    double best = 2.5 * 2.5;
+    all.for_each_in_ball(p, 2.5 * h, [&](std::size_t j, double dj2) {
+      if (j != i)
+        best = std::min(best, dj2 / (h * h) + (closed.centroids[j] - ci).squaredNorm() / (sigma_c * sigma_c));
+    });
+    nn6[part].push_back(std::sqrt(best));
   }
-  std::array<double, 3> relative_radius{}, mean_ratio{};
-  for (int part : {1, 2}) {
-    const std::vector<double>& d = nn[part];
-    const double area = region.area(Closing_smooth_region::Part(part));
+  auto figures = [](const std::vector<double>& d, double area) {
     const double r_hex = std::sqrt(2 * area / (std::sqrt(3.0) * double(d.size())));
-    relative_radius[part] = *std::min_element(d.begin(), d.end()) / r_hex;
-    mean_ratio[part] = std::accumulate(d.begin(), d.end(), 0.0) / double(d.size()) / r_hex;
-    std::cout << "  blue noise on the " << (part == 1 ? "planar" : "curved") << " smooth parts (" << d.size()
-              << " samples, area " << area / (h * h) << " spacing²): relative radius " << relative_radius[part]
-              << ", mean nearest-neighbour ratio " << mean_ratio[part] << '\n';
+    return std::array<double, 2>{*std::min_element(d.begin(), d.end()) / r_hex,
+                                 std::accumulate(d.begin(), d.end(), 0.0) / double(d.size()) / r_hex};
+  };
+  std::array<std::array<double, 2>, 3> in_3d{}, in_6d{};
+  for (int part : {1, 2}) {
+    const auto p = Closing_smooth_region::Part(part);
+    ASSERT_GT(nn[part].size(), 1000u);
+    in_3d[part] = figures(nn[part], region.area(p));
+    in_6d[part] = figures(nn6[part], region.area_6d(p, h, sigma_c));
+    std::cout << "  blue noise on the " << (part == 1 ? "planar" : "curved") << " smooth parts (" << nn[part].size()
+              << " samples, area " << region.area(p) / (h * h) << " spacing², " << region.area_6d(p, h, sigma_c)
+              << " in 6D): relative radius " << in_3d[part][0] << " in 3D, " << in_6d[part][0]
+              << " in 6D; mean nearest-neighbour ratio " << in_3d[part][1] << " in 3D, " << in_6d[part][1]
+              << " in 6D\n";
   }
-  ASSERT_GT(nn[1].size(), 1000u);
-  EXPECT_GE(relative_radius[1], 0.65);
+  EXPECT_GE(in_3d[1][0], 0.65);
+  EXPECT_GE(in_6d[1][0], 0.65);
+  EXPECT_GE(in_6d[2][0], 0.65);
 }
 
 // The exact opening of a closed mesh I by a ball of radius s: with E = {x inside I : d(x, I) >= s} the

@@ -236,6 +236,38 @@ TEST(Tldi, StackLongerThan128SegmentsIsSplit) {
     EXPECT_NEAR(tldi.layer(31, 31, k).far_depth(), tldi.layer(31, 31, k + 1).near_depth(), 4 * r);
 }
 
+TEST(TldiCollision, StackSurfacesSpanTheStackBetweenItsEnds) {
+  // A: points on the view axis 0.25 r apart from depth 3.95 to 4.05, one stacked layer (25 segments) whose
+  // front and back cylinder groups are centred at 3.95 + r and 4.05 - r (see the test above), its centre
+  // at 4. B: one point at depth `depth`, a layer [depth - r, depth + r]. At rho = 0.05 the paper's test
+  // (centres only) sees B only within 0.05 (h_a + r) of 4; stack_surfaces sees it anywhere in the span
+  // from 3.95 + r to 4.05 - r (plus rho times each group's half thickness r), since a ray crossing a stack
+  // holds the solid between its entry and its exit.
+  const double r = 0.002, rho = 0.05;
+  pmorph::Splat_cloud a;
+  for (double z = 0.05; z >= -0.05 - 1e-12; z -= 0.25 * r) a.points.emplace_back(0, 0, z);
+  a.radius = r;
+  const pmorph::Tldi ta = pmorph::build_tldi(a, camera(63));
+  ASSERT_EQ(ta.number_of_layers(31, 31), 1u);
+  const double half_a = ta.layer(31, 31, 0).half_thickness;
+  for (const double depth : {3.90, 3.95, 3.95 + r + 0.001, 3.97, 4.0 + 0.5 * rho * half_a, 4.03, 4.05 - r - 0.001,
+                             4.05, 4.10}) {
+    pmorph::Splat_cloud b;
+    b.points.emplace_back(0, 0, 4.0 - depth);
+    b.radius = r;
+    // B's layer compressed to depth -/+ rho r against the span's ends (the test depths keep away from them).
+    const bool in_span = depth >= 3.95 + r - 2 * rho * r && depth <= 4.05 - r + 2 * rho * r;
+    const bool near_centre = std::abs(depth - 4.0) <= rho * (half_a + r);
+    for (const bool stack : {false, true}) {
+      pmorph::Collision_options options;
+      options.compression_factor = rho;
+      options.stack_surfaces = stack;
+      EXPECT_EQ(pmorph::collide(a, b, camera(63), options).collides, stack ? in_span : near_centre)
+          << "depth " << depth << " stack " << stack;
+    }
+  }
+}
+
 TEST(TldiCollision, EarlyRejectionAgreesWithTheFullTest) {
   std::mt19937 random(7);
   std::uniform_real_distribution<double> offset(-1.2, 1.2);
@@ -468,7 +500,7 @@ TEST(TldiCollision, RandomPosesOfSampledMeshesAgreeWithExactMeshIntersection) {
   EXPECT_LT(positives, poses - 30);
   EXPECT_LE(error[0], 0.04);
   EXPECT_LE(error[1], 0.02);
-  EXPECT_LE(error[3], 0.01);  // oriented splats with stack surfaces: measured 0.67 % (2 false negatives)
+  EXPECT_LE(error[3], 0.01);  // oriented splats with stack surfaces: measured 0.33 % (0 FN, 1 FP; ends only: 2 FN)
 }
 
 }  // namespace

@@ -19,8 +19,9 @@ struct Collision_benchmark_options {
   int steps = 30;                   ///< rotation steps about y and about z at each distance
   std::vector<double> compression_factors{1.0, 0.5, 0.25, 0.1, 0.05, 0.01, 0.005};
   int resolution = 1024;
-  /// Oriented splats (Splat_cloud::normals, estimated by estimate_normals) instead of view-aligned cylinders.
-  bool oriented_splats = false;
+  /// Oriented splats (Splat_cloud::normals, estimated by estimate_normals) instead of the paper's view-aligned
+  /// cylinders (false). On by default: with the stack surfaces test it meets issue 5's accuracy goals.
+  bool oriented_splats = true;
   bool baseline = true;             ///< the k-d tree rebuilt every frame, in the same run
   /// Frames timed per distance for the runtime (Table 2, Fig. 10), spread over its rotations, each a
   /// user's frame on all cores; the accuracy answers every case (cases in parallel, one thread each).
@@ -44,7 +45,7 @@ struct Collision_benchmark_options {
 /// Runs the benchmark and prints its tables (markdown) on `out`; writes per-distance CSV files
 /// (collision_accuracy_<model>.csv: distance, cases, collisions, FN, FP per rho for the paper's surface
 /// test and for the solid mode, TLDI and k-d tree ms), the plots collision_fig8_accuracy.png and
-/// collision_fig10_runtime.png, collision_misses_<model>.csv (every case either test gets wrong at the main
+/// collision_fig10_runtime.png, collision_misses_<model>.csv (every case any of the three tests gets wrong at the main
 /// rho, with B's transform and, for the surface test's errors, what ray casts against the exact meshes show
 /// at the pixels: see the CSV header), collision_scaling.csv and collision_noise.csv. The exact ground truth of each pose grid is
 /// cached in collision_truth_<model>_<points>_<distances>x<steps>.txt and reused by later runs. Ground truth: exact triangle-triangle intersection of the two meshes

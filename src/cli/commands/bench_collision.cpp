@@ -45,8 +45,9 @@ const bool registered = register_command(
        sub.add_option("--table3-resolutions", options->resolutions, "Resolutions of Table 3 (comma-separated)")
            ->capture_default_str();
        sub.add_flag("--no-baseline", options->no_baseline, "Skip the k-d tree baseline");
-       sub.add_flag("--oriented-splats", options->run.oriented_splats,
-                    "Oriented splats (normals fitted to the 10 nearest neighbours) instead of view-aligned cylinders");
+       sub.add_flag("--oriented-splats,!--cylinders", options->run.oriented_splats,
+                    "Oriented splats (normals fitted to the 10 nearest neighbours; default), or the paper's "
+                    "view-aligned cylinders (--cylinders)");
        sub.add_option("--timed-frames", options->run.timed_frames,
                       "Frames timed per distance (Table 2, Fig. 10); the accuracy answers every case")
            ->capture_default_str()

@@ -15,7 +15,9 @@ namespace {
 struct Collide_command_options {
   std::string a, b, transform_a, transform_b, radius = "auto", png;
   double rho = Collision_options().compression_factor;
-  bool solid = false, no_early_rejection = false, stack_surfaces = false, oriented_splats = false;
+  // Oriented splats with stack surfaces by default: the configuration that meets issue 5's accuracy goals on
+  // the benchmark's full grid (benchmark/README.md); --cylinders --no-stack-surfaces is the paper's test.
+  bool solid = false, no_early_rejection = false, stack_surfaces = true, oriented_splats = true;
   Camera_options camera;
   Input_options in;
 };
@@ -35,10 +37,12 @@ const bool registered = register_command(
        sub.add_option("--png", options->png, "Also render both clouds, colliding pixels in red");
        sub.add_flag("--solid", options->solid, "Closed clouds bound solids: containment counts as collision");
        sub.add_flag("--no-early-rejection", options->no_early_rejection, "Skip the early rejection test");
-       sub.add_flag("--stack-surfaces", options->stack_surfaces,
-                    "Also test the front and back surfaces of stacked layers, not only the layers' centres");
-       sub.add_flag("--oriented-splats", options->oriented_splats,
-                    "Oriented splats along the inputs' normals (fitted to 10 neighbours when missing), not cylinders");
+       sub.add_flag("--stack-surfaces,!--no-stack-surfaces", options->stack_surfaces,
+                    "Also test the span between the front and back surfaces of stacked layers, not only the layers' "
+                    "centres (default; --no-stack-surfaces: the paper's test)");
+       sub.add_flag("--oriented-splats,!--cylinders", options->oriented_splats,
+                    "Oriented splats along the inputs' normals (fitted to 10 neighbours when missing; default), or "
+                    "the paper's view-aligned cylinders (--cylinders)");
        add_camera_options(sub, options->camera, false, 1024);
        add_input_options(sub, options->in);
        return std::function<int(Context&)>([options](Context& ctx) {

@@ -39,11 +39,16 @@ double gap(const Interval& a, const Interval& b) {
 }
 
 /// The surface estimates of one layer, each compressed by rho: the layer's centre (the paper's test) and,
-/// with `stack_surfaces`, the centres of its front and back cylinder groups (Sec. 4.2's maximal balls
-/// from the entry and from the exit; at a stacked layer, e.g. a silhouette fold crossed by a grazing ray,
-/// the surface lies there rather than at the centre). `hull` spans them all and orders the layers.
+/// with `stack_surfaces`, the span from the centre of its front cylinder group to the centre of its back
+/// group (Sec. 4.2's maximal balls from the entry and from the exit), its ends compressed by rho about
+/// themselves. A stacked layer is what a grazing ray through a silhouette fold or a thin part makes: it
+/// enters the surface near the front of the stack and leaves it near the back, with the solid in between,
+/// so an estimate of the other cloud anywhere in that span is an interpenetration (the two ends alone miss
+/// a thin sliver of one model inside the other: the benchmark's remaining false negatives). Where all of
+/// a layer's cylinders overlap, the span shrinks to the compressed centre. `hull` spans the estimates and
+/// orders the layers.
 struct Surfaces {
-  Interval part[3];
+  Interval part[2];
   int count = 1;
   Interval hull;
 };
@@ -51,17 +56,16 @@ struct Surfaces {
 Surfaces surfaces(const Peeled_layer& layer, double rho, bool stack_surfaces) {
   Surfaces s;
   s.part[0] = compress(layer, rho);
+  s.hull = s.part[0];
   if (stack_surfaces) {
     const double front = 0.5 * (layer.near_depth + layer.front_far), front_half = 0.5 * (layer.front_far - layer.near_depth);
     const double back = 0.5 * (layer.back_near + layer.far_depth), back_half = 0.5 * (layer.far_depth - layer.back_near);
-    s.part[1] = Interval{front - rho * front_half, front + rho * front_half};
-    s.part[2] = Interval{back - rho * back_half, back + rho * back_half};
-    s.count = 3;
-  }
-  s.hull = s.part[0];
-  for (int k = 1; k < s.count; ++k) {
-    s.hull.near_depth = std::min(s.hull.near_depth, s.part[k].near_depth);
-    s.hull.far_depth = std::max(s.hull.far_depth, s.part[k].far_depth);
+    // min / max: the blended group centres are ordered front to back in practice, not by construction.
+    s.part[1] = Interval{std::min(front - rho * front_half, back - rho * back_half),
+                         std::max(front + rho * front_half, back + rho * back_half)};
+    s.count = 2;
+    s.hull.near_depth = std::min(s.hull.near_depth, s.part[1].near_depth);
+    s.hull.far_depth = std::max(s.hull.far_depth, s.part[1].far_depth);
   }
   return s;
 }

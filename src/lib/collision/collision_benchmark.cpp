@@ -679,7 +679,7 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
     csv << ",error_percent_rho" << rhos[main_rho] << ",solid_error_percent_rho" << rhos[main_rho]
         << ",stack_error_percent_rho" << rhos[main_rho]
         << ",timed_frames,tldi_ms,kd_tree_ms,kd_fn,kd_fp\n";
-    std::vector<std::size_t> wrong;  // cases either test gets wrong at the main rho
+    std::vector<std::size_t> wrong;  // cases any of the three tests gets wrong at the main rho
     for (int i = 0; i < options.distances; ++i) {
       std::size_t collisions = 0, kd_fn = 0, kd_fp = 0;
       std::vector<std::size_t> fn(rhos.size(), 0), fp(rhos.size(), 0), sfn(rhos.size(), 0), sfp(rhos.size(), 0);
@@ -696,7 +696,9 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
           kfn[r] += exact && !answer[2 * rhos.size() + r];
           kfp[r] += !exact && answer[2 * rhos.size() + r];
         }
-        if (bool(answer[main_rho]) != exact || bool(answer[rhos.size() + main_rho]) != exact) wrong.push_back(index);
+        if (bool(answer[main_rho]) != exact || bool(answer[rhos.size() + main_rho]) != exact ||
+            bool(answer[2 * rhos.size() + main_rho]) != exact)
+          wrong.push_back(index);
         collisions += exact;
       }
       // The runtime: `timed` frames spread over the distance's rotations, each the user's frame (both clouds
@@ -750,7 +752,7 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       s.tldi_ms += tldi_ms;
       s.kd_ms += kd_ms;
     }
-    // Every case either test gets wrong at the main rho, with B's transform (pmorph collide --transform-b)
+    // Every case any test (surfaces, solid, stack) gets wrong at the main rho, with B's transform (pmorph collide --transform-b)
     // and, for the surface test's errors, what the exact meshes show along the pixel rays.
     std::vector<Miss_diagnosis> diagnoses(wrong.size());
     if (options.diagnose_misses)
@@ -761,17 +763,18 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
       });
     progress(0.1);
     std::ofstream misses(options.output_directory + "/collision_misses_" + model->name + ".csv");
-    misses << "distance,step_y,step_z,exact,surfaces,solid,shared_pixels,colliding_pixels,inside_both_pixels,"
+    misses << "distance,step_y,step_z,exact,surfaces,solid,stack,shared_pixels,colliding_pixels,inside_both_pixels,"
               "within_tolerance_pixels,exact_gap,tolerance,no_surface_pixels,separation_upper_bound,"
               "transform_b_row_major_3x4\n";
     Miss_summary& ms = s.misses;
     for (std::size_t k = 0; k < wrong.size(); ++k) {
       const std::size_t index = wrong[k], c = index % per_distance;
       const bool exact = truth[index], surfaces = answers[index * variant_count + main_rho],
-                 solid = answers[index * variant_count + rhos.size() + main_rho];
+                 solid = answers[index * variant_count + rhos.size() + main_rho],
+                 stack = answers[index * variant_count + 2 * rhos.size() + main_rho];
       const Miss_diagnosis& d = diagnoses[k];
       misses << fixed(all_poses[index].distance, 2) << ',' << c / options.steps << ',' << c % options.steps << ','
-             << exact << ',' << surfaces << ',' << solid << ',' << d.shared_pixels << ',' << d.colliding_pixels << ','
+             << exact << ',' << surfaces << ',' << solid << ',' << stack << ',' << d.shared_pixels << ',' << d.colliding_pixels << ','
              << d.inside_both_pixels << ',' << d.within_tolerance_pixels << ',' << std::setprecision(6) << d.exact_gap
              << ',' << d.tolerance << ',' << d.no_surface_pixels << ',' << d.separation << ',';
       const std::array<double, 12> m = all_poses[index].transform();
@@ -794,7 +797,7 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
 
   if (accuracy) {
     out << "### Table 1: false negatives / false positives (% of all cases); surfaces (the paper's test) | solid mode "
-           "| stack surfaces (layer centres and the front and back surfaces of stacks)\n\n| rho |";
+           "| stack surfaces (layer centres and the span between the front and back surfaces of stacks)\n\n| rho |";
     for (const auto& m : models) out << ' ' << m->name << " FN | " << m->name << " FP |";
     for (const auto& m : models) out << ' ' << m->name << " solid FN | " << m->name << " solid FP |";
     for (const auto& m : models) out << ' ' << m->name << " stack FN | " << m->name << " stack FP |";

@@ -74,7 +74,7 @@ const bool registered = register_command(
              if (cloud->empty()) continue;
              if (cloud->normals.size() == cloud->points.size())
                splats->normals = cloud->normals;
-             else
+             else if (splats->points.size() > 10)  // PCA of 10 neighbours; a smaller cloud keeps cylinders
                estimate_normals(*splats);
            }
          }

@@ -20,7 +20,8 @@ struct Collision_benchmark_options {
   std::vector<double> compression_factors{1.0, 0.5, 0.25, 0.1, 0.05, 0.01, 0.005};
   int resolution = 1024;
   /// Oriented splats (Splat_cloud::normals, estimated by estimate_normals) instead of the paper's view-aligned
-  /// cylinders (false). On by default: with the stack surfaces test it meets issue 5's accuracy goals.
+  /// cylinders (false). On by default: with the stack surfaces test it meets issue 5's accuracy goals. The
+  /// timed frames (runtime, scaling) then use stack surfaces, as `pmorph collide` does by default.
   bool oriented_splats = true;
   bool baseline = true;             ///< the k-d tree rebuilt every frame, in the same run
   /// Frames timed per distance for the runtime (Table 2, Fig. 10), spread over its rotations, each a

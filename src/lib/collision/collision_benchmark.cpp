@@ -589,6 +589,10 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
   const std::vector<Pose> reduced_poses = poses(options.distances, options.reduced_steps);
   Collision_options collision;
   collision.all_colliding_pixels = false;  // a frame stops at its first collision, as in the paper
+  // The timed frames (Table 2, Fig. 10, scaling) run what `pmorph collide` runs by default: with oriented
+  // splats the stack surfaces too (the configuration that meets the accuracy goals), the paper's test with
+  // cylinders.
+  collision.stack_surfaces = options.oriented_splats;
 
   std::vector<std::unique_ptr<Model>> models;
   for (const std::string& path : options.models) models.push_back(load_model(path, options.points, options.seed, options.oriented_splats));

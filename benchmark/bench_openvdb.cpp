@@ -4,10 +4,12 @@
 //                         meshToSignedDistanceField + volumeToMesh at iso = s;
 //   close-open [repeats]  closing and opening at the same s and resolution: pmorph::close / pmorph::open against
 //                         SDF -> levelSetRebuild at iso +-s (the SDF of the dilation / erosion) -> volumeToMesh at -+s;
-//   profile [repeats]     pmorph::dilate of the end-to-end case alone, 1 and 2 threads, with its time breakdown
-//                         (Morphology_report) and a hash of the output (bit-identity across versions and threads);
-//   table2                ball dilation at d-covers 0.002 ... 0.02 (spacing = voxel = d x diagonal) from the paper's
-//                         13k-point input, 2 threads (Table 2, row (c));
+//   profile [repeats [input spacing]]  pmorph::dilate of the end-to-end case alone, 1 and 2 threads, with its time
+//                         breakdown (Morphology_report) and a hash of the output (bit-identity across versions and
+//                         threads); `input` and `spacing` (fractions of the diagonal, default 0.002 0.003) choose
+//                         another case, e.g. `profile 1 0.0096 0.002` for Table 2's finest d-cover;
+//   table2                ball dilation at d-covers 0.002 ... 0.02 (spacing = voxel = d x diagonal), pmorph from the
+//                         paper's 13k-point input and from the mesh sampled at 2/3 d, 2 threads (Table 2, row (c));
 // optional last argument --write DIR: the outputs as PLY (pmorph) and OFF (OpenVDB) for `pmorph render`.
 // Accuracy: dilation |signed distance to the mesh - s|; closing / opening |distance to the exact boundary of the
 // dilation / erosion - s| (Offset_boundary_reference); over pmorph's points and OpenVDB's mesh vertices alike,
@@ -235,31 +237,50 @@ void compare(const Fandisk& fandisk, const Point_set& input, const Vdb_mesh& mes
   print_load();
 }
 
+// Row (c) of Table 2. pmorph twice: from the paper's 13k-point input (its error is then the input's, RMS ~1e-3),
+// and from the mesh like OpenVDB, sampled by pmorph's mesh sampler at 2/3 of the d-cover (the ratio of
+// `dilate`: input 0.2 %, spacing 0.3 %), so that the accuracies are comparable; the sampling time is given
+// beside the dilation's and counted in that row's ratio (OpenVDB's time includes its mesh-to-volume step).
 void table2(const Fandisk& fandisk, const Vdb_mesh& mesh, const std::string& write_dir) {
   const double diagonal = fandisk.diagonal(), s = 0.03 * diagonal;
   const pmorph::Oriented_point_cloud samples = fandisk.sample(0.0096);  // ~13k points, the paper's input size
   const Point_set input = to_point_set(samples);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-  std::printf("\n### Table 2 (c): ball dilation s = 3 %%, input %zu samples (pmorph), the exact mesh (OpenVDB), 2 threads\n\n",
+  std::printf("\n### Table 2 (c): ball dilation s = 3 %%, pmorph from %zu samples and from the mesh sampled at 2/3 of "
+              "the d-cover, OpenVDB from the exact mesh, 2 threads\n\n",
               samples.size());
-  std::printf("| d-cover | method | output | wall s | CPU s | RMS | p99 | max | OpenVDB / pmorph wall |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| d-cover | method | input | output | wall s | CPU s | RMS | p99 | max | OpenVDB / pmorph wall |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   for (double d : {0.002, 0.004, 0.01, 0.02}) {
     const double h = d * diagonal;
-    Oriented_points pout;
+    Oriented_points pout, mout;
     Vdb_mesh vout;
+    pmorph::Oriented_point_cloud fine;
+    Point_set fine_input;
     const Timing tp = timed([&] { pout = pmorph_morphology(input, Operation::dilation, s, h); });
+    const Timing ts = timed([&] {
+      fine = fandisk.sample(d * 2 / 3);
+      fine_input = to_point_set(fine);
+    });
+    const Timing tm = timed([&] { mout = pmorph_morphology(fine_input, Operation::dilation, s, h); });
     const Timing tv = timed([&] { vout = openvdb_morphology(mesh, Operation::dilation, s, h); });
-    const Error_stats ep = dilation_error(fandisk, positions(pout), s), ev = dilation_error(fandisk, vertices(vout), s);
-    std::printf("| %.3f | pmorph | %zu | %.2f | %.2f | %s | |\n", d, pout.size(), tp.wall, tp.cpu, format_stats(ep).c_str());
-    std::printf("| %.3f | OpenVDB | %zu vertices | %.2f | %.2f | %s | %.2f |\n", d, vout.points.size(), tv.wall, tv.cpu,
-                format_stats(ev).c_str(), tv.wall / tp.wall);
+    const Error_stats ep = dilation_error(fandisk, positions(pout), s), em = dilation_error(fandisk, positions(mout), s),
+                      ev = dilation_error(fandisk, vertices(vout), s);
+    std::printf("| %.3f | pmorph (13k points) | %zu points | %zu | %.2f | %.2f | %s | %.2f |\n", d, samples.size(),
+                pout.size(), tp.wall, tp.cpu, format_stats(ep).c_str(), tv.wall / tp.wall);
+    std::printf("| %.3f | pmorph (mesh sampled at %.4f) | %zu points | %zu | %.2f + %.2f sampling | %.2f + %.2f | %s | "
+                "%.2f |\n",
+                d, d * 2 / 3, fine.size(), mout.size(), tm.wall, ts.wall, tm.cpu, ts.cpu, format_stats(em).c_str(),
+                tv.wall / (tm.wall + ts.wall));
+    std::printf("| %.3f | OpenVDB (mesh) | %zu triangles | %zu vertices | %.2f | %.2f | %s | |\n", d,
+                mesh.triangles.size(), vout.points.size(), tv.wall, tv.cpu, format_stats(ev).c_str());
     std::fflush(stdout);
     if (!write_dir.empty()) {
       char tag[32];
       std::snprintf(tag, sizeof tag, "%.3f", d);
       pmorph::write_point_cloud(write_dir + "/table2_pmorph_" + tag + ".ply", to_cloud(pout));
+      pmorph::write_point_cloud(write_dir + "/table2_pmorph_mesh_" + tag + ".ply", to_cloud(mout));
       write_vdb_mesh(write_dir + "/table2_openvdb_" + tag + ".off", vout);
     }
   }
@@ -278,16 +299,22 @@ int main(int argc, char** argv) {
   print_load();
   const Fandisk fandisk;
   const Vdb_mesh mesh = to_vdb(fandisk.mesh);
-  const double diagonal = fandisk.diagonal(), s = 0.03 * diagonal, h = 0.003 * diagonal;
+  const double diagonal = fandisk.diagonal(), s = 0.03 * diagonal;
+  double h = 0.003 * diagonal;
   if (what == "table2") {
     table2(fandisk, mesh, write_dir);
     return 0;
   }
   // The accuracy benchmark's input: pmorph's Poisson-disk sampler at 0.2 % of the diagonal.
-  const pmorph::Oriented_point_cloud samples = fandisk.sample(0.002);
+  const bool other_case = what == "profile" && args.size() > 3;
+  const double input_fraction = other_case ? std::atof(args[2].c_str()) : 0.002;
+  if (other_case) h = std::atof(args[3].c_str()) * diagonal;
+  const pmorph::Oriented_point_cloud samples = fandisk.sample(input_fraction);
   const Point_set input = to_point_set(samples);
-  std::printf("fandisk: %zu faces, diagonal %.6g; pmorph input: %zu samples (mesh sampler, spacing 0.2 %%)\n",
-              std::size_t(fandisk.mesh.number_of_faces()), diagonal, samples.size());
+  std::printf("fandisk: %zu faces, diagonal %.6g; pmorph input: %zu samples (mesh sampler, spacing %.3g %%), output "
+              "spacing %.3g %%\n",
+              std::size_t(fandisk.mesh.number_of_faces()), diagonal, samples.size(), 100 * input_fraction,
+              100 * h / diagonal);
   if (what == "dilate") {
     const std::vector<Vector3> exact = fandisk.reference.offset_surface_points(samples, s, 2);
     compare(fandisk, input, mesh, Operation::dilation, s, h, repeats,
@@ -314,7 +341,7 @@ int main(int argc, char** argv) {
     }
     print_load();
   } else {
-    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2|profile] [repeats] [--write DIR]\n");
+    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2|profile] [repeats] [input spacing (profile)] [--write DIR]\n");
     return 2;
   }
   return 0;

@@ -168,7 +168,9 @@ void run(const Fandisk& fandisk, const pmorph::Oriented_point_cloud& samples, El
   const Point_set input = to_point_set(samples);
   const bool exact = kind == Element::sphere;
   std::vector<Vector3> reference;
-  if (exact) reference = fandisk.reference.offset_surface_points(samples, s, 4);
+  // From an independent, finer sampling: the input's own offsets p + s n are exactly pmorph's seeds, which
+  // would make its coverage look perfect (p99 0.00 at d-cover 0.002).
+  if (exact) reference = fandisk.reference.offset_surface_points(fandisk.sample(0.004), s, 2);
   const char* element_name = kind == Element::sphere ? "ball" : "cube";
   std::printf("\n### %s s = 3 %% of the diagonal, input %zu samples, 2 threads%s\n\n", element_name, samples.size(),
               exact ? "" : " (no exact reference for the cube: times and sizes only)");

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 
@@ -27,50 +28,66 @@ constexpr std::size_t candidates_between_polls = std::size_t(1) << 16;
 /// std::uniform_real_distribution.
 double unit_random(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 
-/// A binary max-heap over candidate indices whose keys (weights) can decrease.
+/// A binary max-heap over candidates whose keys (weights) can decrease. Candidates are named by their slot in
+/// the neighbour grid (cell order), so that the neighbours a removal updates lie together in memory; each
+/// entry holds its key and its tie-break (the original index), so a comparison reads no other array (the
+/// elimination was bound by those cache misses: 680k samples took 41 CPU-s). The order of the pops is that of
+/// the strict total order (weight, then original index), whatever the heap's layout.
 class Max_heap {
  public:
-  /// Heapifies the weights, calling `poll()` every `candidates_between_polls` sift-downs (the heap of 10^7
-  /// candidates takes ~0.3 s).
+  /// Heapifies the weights (in slot order), calling `poll()` every `candidates_between_polls` sift-downs (the
+  /// heap of 10^7 candidates takes ~0.3 s).
   template <typename Poll>
-  Max_heap(const std::vector<double>& weights, Poll&& poll)
-      : weights_(weights), heap_(weights.size()), position_(weights.size()) {
-    for (std::size_t i = 0; i < heap_.size(); ++i) heap_[i] = position_[i] = i;
+  Max_heap(const std::vector<double>& weights, const internal::Neighbor_search& grid, Poll&& poll)
+      : heap_(weights.size()), position_(weights.size()) {
+    for (std::size_t k = 0; k < heap_.size(); ++k) {
+      heap_[k] = {weights[k], std::uint32_t(k), std::uint32_t(grid.index_of_slot(k))};
+      position_[k] = std::uint32_t(k);
+    }
     for (std::size_t i = heap_.size() / 2; i-- > 0;) {
       if (i % candidates_between_polls == 0) poll();
       sift_down(i);
     }
   }
-  std::size_t top() const { return heap_.front(); }
+  std::size_t top() const { return heap_.front().slot; }
   void pop() {
-    swap_slots(0, heap_.size() - 1);
+    swap_entries(0, heap_.size() - 1);
     heap_.pop_back();
     if (!heap_.empty()) sift_down(0);
   }
-  void decreased(std::size_t item) { sift_down(position_[item]); }
+  void decrease(std::size_t slot, double amount) {
+    const std::size_t i = position_[slot];
+    heap_[i].weight -= amount;
+    sift_down(i);
+  }
 
  private:
-  // Ties go to the smaller index: the order never depends on anything but the data.
-  bool above(std::size_t a, std::size_t b) const {
-    return weights_[a] > weights_[b] || (weights_[a] == weights_[b] && a < b);
+  struct Entry {
+    double weight;
+    std::uint32_t slot, index;
+  };
+  // Ties go to the smaller original index: the order never depends on anything but the data.
+  static bool above(const Entry& a, const Entry& b) {
+    return a.weight > b.weight || (a.weight == b.weight && a.index < b.index);
   }
-  void swap_slots(std::size_t i, std::size_t j) {
+  void swap_entries(std::size_t i, std::size_t j) {
     std::swap(heap_[i], heap_[j]);
-    position_[heap_[i]] = i;
-    position_[heap_[j]] = j;
+    position_[heap_[i].slot] = std::uint32_t(i);
+    position_[heap_[j].slot] = std::uint32_t(j);
   }
   void sift_down(std::size_t i) {
     for (;;) {
-      std::size_t best = i, l = 2 * i + 1, r = l + 1;
+      std::size_t best = i;
+      const std::size_t l = 2 * i + 1, r = l + 1;
       if (l < heap_.size() && above(heap_[l], heap_[best])) best = l;
       if (r < heap_.size() && above(heap_[r], heap_[best])) best = r;
       if (best == i) return;
-      swap_slots(i, best);
+      swap_entries(i, best);
       i = best;
     }
   }
-  const std::vector<double>& weights_;
-  std::vector<std::size_t> heap_, position_;
+  std::vector<Entry> heap_;
+  std::vector<std::uint32_t> position_;
 };
 
 }  // namespace
@@ -177,9 +194,10 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   Progress_callback grid_part;
   if (options.callback) grid_part = [&](double f) { return options.callback(0.1 + 0.1 * f); };
   const internal::Neighbor_search grid(candidates, two_r_max, grid_part);
-  auto for_each_neighbor = [&](std::size_t i, auto&& f) {
-    grid.for_each_in_ball(candidates[i], two_r_max, [&](std::size_t j, double d2) {
-      if (j != i && d2 < two_r_max * two_r_max) f(j, std::sqrt(d2));
+  // Weights, flags and heap positions are kept in the grid's slot order (see Max_heap).
+  auto for_each_neighbor = [&](std::size_t k, auto&& f) {
+    grid.for_each_slot_in_ball(grid.slot_point(k), two_r_max, [&](std::size_t j, double d2) {
+      if (j != k && d2 < two_r_max * two_r_max) f(j, std::sqrt(d2));
     });
   };
   std::vector<double> weights(m, 0.0);
@@ -188,19 +206,17 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   poll(0.1);
   // Each weight is summed in the grid's (deterministic) order, whatever thread computes it.
   bool completed = internal::parallel_for_each_index<CGAL::Parallel_if_available_tag>(
-      m, [&](std::size_t i) { for_each_neighbor(i, [&](std::size_t, double d) { weights[i] += weight(d); }); }, weights_part);
+      m, [&](std::size_t k) { for_each_neighbor(k, [&](std::size_t, double d) { weights[k] += weight(d); }); }, weights_part);
   if (!completed) throw Operation_cancelled("mesh sampling cancelled");
 
   std::vector<char> alive(m, 1);
-  Max_heap heap(weights, [&] { poll(0.5); });
+  Max_heap heap(weights, grid, [&] { poll(0.5); });
   for (std::size_t removed = 0, to_remove = m - n; removed < to_remove; ++removed) {
-    std::size_t i = heap.top();
+    const std::size_t k = heap.top();
     heap.pop();
-    alive[i] = 0;
-    for_each_neighbor(i, [&](std::size_t j, double d) {
-      if (!alive[j]) return;
-      weights[j] -= weight(d);
-      heap.decreased(j);
+    alive[k] = 0;
+    for_each_neighbor(k, [&](std::size_t j, double d) {
+      if (alive[j]) heap.decrease(j, weight(d));
     });
     // Every 1024 removals: up to ~20 us of CPU each early on, when the heaviest candidates have the most
     // neighbours (4096 gave gaps of 84 ms CPU at 200k samples).
@@ -211,7 +227,7 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   cloud.reserve(n);
   r.triangle_of_sample.reserve(n);
   for (std::size_t i = 0; i < m; ++i) {
-    if (!alive[i]) continue;
+    if (!alive[grid.slot_of(i)]) continue;
     cloud.push_back(candidates[i], normals[triangle_of[i]]);
     r.triangle_of_sample.push_back(triangle_of[i]);
   }

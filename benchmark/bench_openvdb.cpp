@@ -2,7 +2,8 @@
 //   dilate [repeats]      ball dilation at s = 3 % of the diagonal, spacing = voxel = 0.3 % (issue 3, "End to end"),
 //                         1 and 2 threads: pmorph::dilate on the mesh sampled at 0.2 % against
 //                         meshToSignedDistanceField + volumeToMesh at iso = s;
-//   close-open [repeats]  closing and opening at the same s and resolution: pmorph::close / pmorph::open against
+//   close-open [repeats [dense]]  closing and opening at the same s and resolution: pmorph::close / pmorph::open
+//                         (or, given `dense`, apply_morphology_sequence with dense_oversampling = dense) against
 //                         SDF -> levelSetRebuild at iso +-s (the SDF of the dilation / erosion) -> volumeToMesh at -+s;
 //   profile [repeats [input spacing]]  pmorph::dilate of the end-to-end case alone, 1 and 2 threads, with its time
 //                         breakdown (Morphology_report) and a hash of the output (bit-identity across versions and
@@ -114,21 +115,61 @@ Vdb_mesh openvdb_morphology(const Vdb_mesh& input, Operation op, double s, doubl
   return out;
 }
 
-// `report` receives the dilation's report (its time breakdown); the closing and opening leave it alone.
+// The closing's and opening's dense steps: 0 = pmorph::close / pmorph::open (the library's default, σ_p / 3),
+// otherwise apply_morphology_sequence with this dense_oversampling (bench_closing_opening's 1.5).
+double dense_oversampling = 0;
+
+// `report` receives the dilation's report (its time breakdown), `sequence` the closing's or opening's.
 Oriented_points pmorph_morphology(const Point_set& input, Operation op, double s, double spacing,
-                                  pmorph::Morphology_report* report = nullptr) {
+                                  pmorph::Morphology_report* report = nullptr,
+                                  pmorph::Morphology_sequence_report* sequence = nullptr) {
   Oriented_points out;
   const auto np = pmorph::parameters::spacing(spacing);
   const pmorph::Ball_element ball(s);
   if (op == Operation::dilation) {
     const pmorph::Morphology_report r = pmorph::dilate<Tag>(input, ball, std::back_inserter(out), np);
     if (report) *report = r;
-  } else if (op == Operation::closing) {
-    pmorph::close<Tag>(input, ball, std::back_inserter(out), np);
+  } else if (dense_oversampling > 0) {
+    pmorph::Oriented_point_cloud cloud;
+    for (const auto i : input) cloud.push_back(Vector3(input.point(i).x(), input.point(i).y(), input.point(i).z()),
+                                               Vector3(input.normal(i).x(), input.normal(i).y(), input.normal(i).z()));
+    pmorph::Morphology_sequence_parameters parameters;
+    parameters.spacing = spacing;
+    parameters.dense_oversampling = dense_oversampling;
+    pmorph::Morphological_samples result;
+    const pmorph::Morphology_sequence_report r = pmorph::apply_morphology_sequence(
+        cloud, {{op == Operation::closing ? pmorph::Morphology_operation::closing : pmorph::Morphology_operation::opening,
+                 pmorph::Any_structuring_element(ball)}},
+        parameters, result);
+    for (std::size_t i = 0; i < result.size(); ++i) {
+      const Vector3 &p = result.cloud.points[i], &n = result.cloud.normals[i];
+      out.emplace_back(Kernel::Point_3(p.x(), p.y(), p.z()), Kernel::Vector_3(n.x(), n.y(), n.z()));
+    }
+    if (sequence) *sequence = r;
   } else {
-    pmorph::open<Tag>(input, ball, std::back_inserter(out), np);
+    const pmorph::Morphology_sequence_report r = op == Operation::closing
+                                                     ? pmorph::close<Tag>(input, ball, std::back_inserter(out), np)
+                                                     : pmorph::open<Tag>(input, ball, std::back_inserter(out), np);
+    if (sequence) *sequence = r;
   }
   return out;
+}
+
+// Where a closing's or opening's wall time went: per elementary step its PSS input, the dense sampling
+// (with the dilation's breakdown) and Σ.
+void print_sequence_breakdown(const pmorph::Morphology_sequence_report& report) {
+  double steps = 0;
+  for (const pmorph::Morphology_step_report& st : report.steps) {
+    const pmorph::Morphology_report& m = st.morphology;
+    std::printf("  %s step: %zu input points, dense sampling %.2f s (projector set-up %.2f, projections %.2f: %zu "
+                "starts, %zu P_SE, %d rounds; selection %.2f) -> %zu points, sampler %.2f s -> %zu (%zu feature)\n",
+                pmorph::to_string(st.side).c_str(), st.input_points, st.morphology_seconds, m.setup_seconds,
+                m.projection_seconds, m.number_of_candidates, m.number_of_projections, m.rounds,
+                m.selection_seconds, m.number_of_points, st.sampler_seconds, st.resampled_points, st.feature_points);
+    steps += st.morphology_seconds + st.sampler_seconds;
+  }
+  std::printf("  total %.2f s, of which point set surfaces and the rest %.2f s\n", report.seconds, report.seconds - steps);
+  std::fflush(stdout);
 }
 
 struct Row {
@@ -202,8 +243,9 @@ void compare(const Fandisk& fandisk, const Point_set& input, const Vdb_mesh& mes
     Oriented_points pout;
     Vdb_mesh vout;
     pmorph::Morphology_report report;
+    pmorph::Morphology_sequence_report sequence;
     for (int r = 0; r < repeats; ++r) {
-      p.runs.push_back(timed([&] { pout = pmorph_morphology(input, op, s, spacing, &report); }));
+      p.runs.push_back(timed([&] { pout = pmorph_morphology(input, op, s, spacing, &report, &sequence); }));
       v.runs.push_back(timed([&] { vout = openvdb_morphology(mesh, op, s, spacing); }));
     }
     const std::vector<Vector3> ppos = positions(pout), vpos = vertices(vout);
@@ -222,6 +264,7 @@ void compare(const Fandisk& fandisk, const Point_set& input, const Vdb_mesh& mes
       std::printf("\n");
     }
     if (op == Operation::dilation) print_breakdown(report, p.runs.back(), pout);
+    else print_sequence_breakdown(sequence);
     std::fflush(stdout);
     rows.push_back(p);
     rows.push_back(v);
@@ -320,6 +363,9 @@ int main(int argc, char** argv) {
     compare(fandisk, input, mesh, Operation::dilation, s, h, repeats,
             [&](const std::vector<Vector3>& x) { return dilation_error(fandisk, x, s); }, &exact, write_dir);
   } else if (what == "close-open") {
+    if (args.size() > 2) dense_oversampling = std::atof(args[2].c_str());
+    std::printf("pmorph's dense steps: %s\n", dense_oversampling > 0 ? ("sigma_p / " + args[2] + " (apply_morphology_sequence)").c_str()
+                                                                     : "the library's default (pmorph::close / pmorph::open)");
     const Offset_boundary_reference dilated(fandisk, samples, s), eroded(fandisk, samples, -s);
     std::printf("references: %zu exact points on the boundary of the dilation, %zu on that of the erosion\n",
                 dilated.size(), eroded.size());
@@ -341,7 +387,7 @@ int main(int argc, char** argv) {
     }
     print_load();
   } else {
-    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2|profile] [repeats] [input spacing (profile)] [--write DIR]\n");
+    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2|profile] [repeats] [input spacing (profile) | dense (close-open)] [--write DIR]\n");
     return 2;
   }
   return 0;

@@ -1,6 +1,6 @@
 // The paper's Table 2 on fandisk: pmorph dilation at d-covers 0.002 ... 0.02 against a point-based Minkowski
 // sum in the style of Lien 2007, in one process, the two run alternately at each d-cover.
-//   ./build/benchmark/bench_table2 [sphere|cube|both] [--write DIR]
+//   ./build/benchmark/bench_table2 [sphere|cube|both [d-cover]] [--write DIR]   (one d-cover only when given)
 // d-cover: the output spacing relative to the bounding-box diagonal (the paper gives no formula; see
 // benchmark/README.md). Input of both methods: fandisk sampled by pmorph's mesh sampler to ~13k points (the
 // paper's input size); element scale s = 3 % of the diagonal (ball radius, cube half side). 2 threads.
@@ -163,7 +163,8 @@ pmorph::Oriented_point_cloud point_minkowski_sum(const pmorph::Oriented_point_cl
   return out;
 }
 
-void run(const Fandisk& fandisk, const pmorph::Oriented_point_cloud& samples, Element kind, const std::string& write_dir) {
+void run(const Fandisk& fandisk, const pmorph::Oriented_point_cloud& samples, Element kind,
+         const std::vector<double>& d_covers, const std::string& write_dir) {
   const double diagonal = fandisk.diagonal(), s = 0.03 * diagonal;
   const Point_set input = to_point_set(samples);
   const bool exact = kind == Element::sphere;
@@ -178,7 +179,7 @@ void run(const Fandisk& fandisk, const pmorph::Oriented_point_cloud& samples, El
               "RMS | p99 | max | coverage p99 / max (d-covers) | point-based / pmorph wall |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
-  for (double d : {0.002, 0.004, 0.01, 0.02}) {
+  for (double d : d_covers) {
     const double h = d * diagonal;
     const pmorph::Oriented_point_cloud element = element_samples(kind, s, h);
     Point_sum_report rep;
@@ -232,7 +233,7 @@ int main(int argc, char** argv) {
   const std::string write_dir = take_write_option(args);
   const std::string what = args.empty() ? "both" : args[0];
   if (what != "sphere" && what != "cube" && what != "both") {
-    std::fprintf(stderr, "usage: bench_table2 [sphere|cube|both] [--write DIR]\n");
+    std::fprintf(stderr, "usage: bench_table2 [sphere|cube|both [d-cover]] [--write DIR]\n");
     return 2;
   }
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
@@ -240,7 +241,9 @@ int main(int argc, char** argv) {
   const pmorph::Oriented_point_cloud samples = fandisk.sample(0.0096);  // ~13k points, the paper's input size
   std::printf("fandisk: diagonal %.6g, input %zu samples (pmorph mesh sampler, spacing 0.96 %% of the diagonal)\n",
               fandisk.diagonal(), samples.size());
-  if (what != "cube") run(fandisk, samples, Element::sphere, write_dir);
-  if (what != "sphere") run(fandisk, samples, Element::cube, write_dir);
+  std::vector<double> d_covers{0.002, 0.004, 0.01, 0.02};
+  if (args.size() > 1) d_covers = {std::atof(args[1].c_str())};
+  if (what != "cube") run(fandisk, samples, Element::sphere, d_covers, write_dir);
+  if (what != "sphere") run(fandisk, samples, Element::cube, d_covers, write_dir);
   return 0;
 }

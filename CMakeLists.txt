@@ -23,7 +23,17 @@ endif()
 # launcher is given, e.g. a timing wrapper through the CMAKE_CXX_COMPILER_LAUNCHER environment variable).
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  # The test suites use a precompiled header (test/CMakeLists.txt): ccache caches the header and the units
+  # that include it only with sloppiness pch_defines,time_macros, added here to what ccache's own
+  # configuration already has.
+  execute_process(COMMAND ${CCACHE_PROGRAM} --get-config sloppiness OUTPUT_VARIABLE PMORPH_CCACHE_SLOPPINESS
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  string(REPLACE "," ";" PMORPH_CCACHE_SLOPPINESS "${PMORPH_CCACHE_SLOPPINESS}")
+  list(APPEND PMORPH_CCACHE_SLOPPINESS pch_defines time_macros)
+  list(REMOVE_DUPLICATES PMORPH_CCACHE_SLOPPINESS)
+  list(JOIN PMORPH_CCACHE_SLOPPINESS "," PMORPH_CCACHE_SLOPPINESS)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=${PMORPH_CCACHE_SLOPPINESS}
+                                  ${CCACHE_PROGRAM})
 endif()
 # lld links the ~60 executables of a CI run (tests, examples, fuzzers; -g objects in the sanitizer trees)
 # in a fraction of GNU ld's CPU time; GNU ld stays the fallback when lld is not installed.

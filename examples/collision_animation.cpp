@@ -5,6 +5,9 @@
 #include <pmorph/io/read_point_cloud.h>
 #include <pmorph/render/render_points.h>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Point_set_3.h>
+
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -74,6 +77,34 @@ int main() {
                                   : "no collision")
               << ", TLDIs " << result.build_ms << " ms + query " << result.query_ms << " ms\n";
   }
+
+  // The same query from any point range (CGAL-style entry). With normals (here the meshes' normals, in a
+  // Point_set_3's normal property) the splats are oriented discs and the stack spans are tested too, the
+  // configuration that meets issue 5's accuracy goals; without normals, the paper's cylinders and test.
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  const auto point_set = [](const pmorph::Oriented_point_cloud& cloud, const pmorph::Vector3& offset, bool normals) {
+    CGAL::Point_set_3<Kernel::Point_3> set;
+    if (normals) set.add_normal_map();
+    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+      const pmorph::Vector3 p = cloud.points[i] + offset, &n = cloud.normals[i];
+      if (normals)
+        set.insert(Kernel::Point_3(p.x(), p.y(), p.z()), Kernel::Vector_3(n.x(), n.y(), n.z()));
+      else
+        set.insert(Kernel::Point_3(p.x(), p.y(), p.z()));
+    }
+    return set;
+  };
+  const pmorph::Vector3 crossing(-0.4, 0.1, 0.1);  // frame 2's pose: the bunny enters the elephant
+  bool entered = false;
+  for (const bool normals : {true, false}) {
+    const pmorph::Collision_result result = pmorph::collide(point_set(elephant, pmorph::Vector3::Zero(), normals),
+                                                            point_set(bunny, crossing, normals), camera);
+    std::cout << "CGAL-style entry, " << (normals ? "oriented splats + stack spans: " : "paper's cylinders: ")
+              << (result.collides ? "collision (" + std::to_string(result.colliding_pixels.size()) + " pixels)"
+                                  : "no collision")
+              << "\n";
+    entered = entered || (normals && result.collides);
+  }
   // The bunny starts and ends outside the elephant and crosses it in between.
-  return colliding_frames > 0 && colliding_frames < frames ? 0 : 1;
+  return colliding_frames > 0 && colliding_frames < frames && entered ? 0 : 1;
 }

@@ -7,6 +7,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Point_set_3.h>
+#include <CGAL/property_map.h>
 #include <CGAL/Polygon_mesh_processing/intersection.h>
 #include <CGAL/Polygon_mesh_processing/transform.h>
 #include <CGAL/Side_of_triangle_mesh.h>
@@ -20,6 +21,8 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -364,6 +367,75 @@ TEST(TldiCollision, PointSet3ThroughTheCgalStyleEntry) {
   const pmorph::Tldi tldi = pmorph::build_tldi(a, camera(128), pmorph::parameters::splat_radius(0.02));
   EXPECT_EQ(tldi.points_drawn(), a.size());
   EXPECT_EQ(tldi.number_of_layers(71, 64), 2u);  // the ray through x = 0.45 crosses the sphere twice
+}
+
+// The CGAL-style entry picks oriented splats + stack spans when the points carry normals, the paper's
+// cylinders and centres-only test when they do not; named parameters override either way. Checked against
+// the engine-form entry with the same splats and explicit options.
+TEST(TldiCollision, CgalStyleEntryDefaultsToOrientedSplatsWithStackSpansWhenGivenNormals) {
+  using Point_set = CGAL::Point_set_3<Kernel::Point_3>;
+  const Vector3 centre_a(0.45, 0.1, 0), centre_b(-0.45, 0, 0.2);
+  pmorph::Splat_cloud cylinders_a = sphere(centre_a, 0.5, 3000), cylinders_b = sphere(centre_b, 0.5, 3000);
+  using Pair = std::pair<Kernel::Point_3, Kernel::Vector_3>;
+  Point_set a, b, bare_a, bare_b;
+  std::vector<Pair> pairs_a, pairs_b;
+  a.add_normal_map();
+  b.add_normal_map();
+  pmorph::Splat_cloud oriented_a = cylinders_a, oriented_b = cylinders_b;
+  const auto fill = [](const pmorph::Splat_cloud& cloud, const Vector3& centre, Point_set& with, Point_set& bare,
+                       std::vector<Pair>& pairs, pmorph::Splat_cloud& oriented) {
+    for (const Vector3& p : cloud.points) {
+      const Vector3 n = (p - centre).normalized();
+      oriented.normals.push_back(n);
+      with.insert(Kernel::Point_3(p.x(), p.y(), p.z()), Kernel::Vector_3(n.x(), n.y(), n.z()));
+      bare.insert(Kernel::Point_3(p.x(), p.y(), p.z()));
+      pairs.emplace_back(Kernel::Point_3(p.x(), p.y(), p.z()), Kernel::Vector_3(n.x(), n.y(), n.z()));
+    }
+  };
+  fill(cylinders_a, centre_a, a, bare_a, pairs_a, oriented_a);
+  fill(cylinders_b, centre_b, b, bare_b, pairs_b, oriented_b);
+  const pmorph::Camera view = camera(128);
+  // A query's answer: its colliding pixels and its separation (which the splats' shape moves too).
+  using Answer = std::pair<std::vector<std::uint32_t>, double>;
+  const auto answer = [](const pmorph::Collision_result& r) { return Answer(r.colliding_pixels, r.distance.value_or(-1)); };
+  pmorph::Collision_options plain, stacks;
+  stacks.stack_surfaces = true;
+  const Answer oriented_stacks = answer(pmorph::collide(oriented_a, oriented_b, view, stacks));
+  const Answer oriented_plain = answer(pmorph::collide(oriented_a, oriented_b, view, plain));
+  const Answer paper = answer(pmorph::collide(cylinders_a, cylinders_b, view, plain));
+  // The spheres intersect; at this resolution and rho (0.05) oriented splats without the stack spans and the
+  // paper's test both miss it (no colliding pixel). The three configurations give different answers, so
+  // the comparisons below tell them apart.
+  ASSERT_FALSE(oriented_stacks.first.empty());
+  ASSERT_NE(oriented_stacks, oriented_plain);
+  ASSERT_NE(oriented_stacks, paper);
+  ASSERT_NE(oriented_plain, paper);
+
+  EXPECT_EQ(answer(pmorph::collide(a, b, view)), oriented_stacks);
+  EXPECT_EQ(answer(pmorph::collide(bare_a, bare_b, view)), paper);
+  // Other ranges: normals through a normal_map, or none.
+  const auto point_map = CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Pair>());
+  EXPECT_EQ(answer(pmorph::collide(pairs_a, pairs_b, view,
+                                   point_map.normal_map(CGAL::Second_of_pair_property_map<Pair>()))),
+            oriented_stacks);
+  EXPECT_EQ(answer(pmorph::collide(pairs_a, pairs_b, view, point_map)), paper);
+  EXPECT_EQ(answer(pmorph::collide(a, b, view, pmorph::parameters::stack_surfaces(false))), oriented_plain);
+  EXPECT_EQ(answer(pmorph::collide(a, b, view, pmorph::parameters::oriented_splats(false))), paper);
+  EXPECT_EQ(answer(pmorph::collide(bare_a, bare_b, view, pmorph::parameters::stack_surfaces(true))),
+            answer(pmorph::collide(cylinders_a, cylinders_b, view, stacks)));
+  // oriented_splats(true) without normals fits them (PCA of 10 neighbours), as estimate_normals does.
+  pmorph::Splat_cloud fitted_a = cylinders_a, fitted_b = cylinders_b;
+  pmorph::estimate_normals(fitted_a);
+  pmorph::estimate_normals(fitted_b);
+  EXPECT_EQ(answer(pmorph::collide(bare_a, bare_b, view, pmorph::parameters::oriented_splats(true))),
+            answer(pmorph::collide(fitted_a, fitted_b, view, stacks)));
+  // build_tldi reads the normals too.
+  const pmorph::Tldi tldi = pmorph::build_tldi(a, view), reference = pmorph::build_tldi(oriented_a, view);
+  ASSERT_EQ(tldi.total_layers(), reference.total_layers());
+  for (int j = 0; j < 128; j += 7)
+    for (int i = 0; i < 128; i += 7)
+      for (std::size_t k = 0; k < reference.number_of_layers(i, j); ++k)
+        EXPECT_EQ(tldi.layer(i, j, k).centre, reference.layer(i, j, k).centre) << i << ' ' << j << ' ' << k;
 }
 
 TEST(TldiCollision, BadInputGivesClearErrorsOrDocumentedResults) {

@@ -21,7 +21,8 @@ PMORPH_ADD_NAMED_PARAMETER(early_rejection_t, early_rejection)
 PMORPH_ADD_NAMED_PARAMETER(all_colliding_pixels_t, all_colliding_pixels)
 /// Treat the clouds as closed surfaces bounding solids (default false; see Collision_options::solid).
 PMORPH_ADD_NAMED_PARAMETER(solid_t, solid)
-/// Also test the front and back surfaces of stacked layers (default false; see Collision_options).
+/// Also test the span between the front and back surfaces of stacked layers (see Collision_options; in the
+/// CGAL-style collide, default true when both clouds are oriented splats, else false).
 PMORPH_ADD_NAMED_PARAMETER(stack_surfaces_t, stack_surfaces)
 
 namespace pmorph {
@@ -103,11 +104,18 @@ Collision_result collide_many(const Splat_cloud& large, const std::vector<Splat_
 
 /// \ingroup PkgPmorphRef
 /// CGAL-style entry: `a` and `b` are point ranges of the same type (Point_set_3 needs no map). Named
-/// parameters, applied to both: point_map; radii as in build_tldi (splat_radius | splat_radius_map |
-/// radius_neighbors = 7 / radius_scale = 0.65, splat_scale = 1); compression_factor (0.05),
-/// early_rejection (true), all_colliding_pixels (true), solid (false), stack_surfaces (false), callback
-/// (CGAL's: `std::function<bool(double)>`, fraction done, both radius estimations included; false stops
-/// the work: Operation_cancelled, nothing returned). Radii estimation is not counted in the timings.
+/// parameters, applied to both: point_map, normal_map; radii as in build_tldi (splat_radius |
+/// splat_radius_map | radius_neighbors = 7 / radius_scale = 0.65, splat_scale = 1); oriented_splats
+/// (default: true when the range carries normals, a normal_map or a Point_set_3 with a normal property);
+/// compression_factor (0.05), early_rejection (true), all_colliding_pixels (true), solid (false),
+/// stack_surfaces (default: true when both clouds are oriented splats, else false); callback (CGAL's:
+/// `std::function<bool(double)>`, fraction done, both radius estimations included; false stops the work:
+/// Operation_cancelled, nothing returned). Radii estimation is not counted in the timings.
+///
+/// The defaults follow benchmark/README.md "Stack spans" (full grid, rho 0.05): oriented splats with stack
+/// surfaces meet issue 5's goals (bunny FN 0 / FP 0.054 %, armadillo FN 0 / FP 0.269 %). Without normals
+/// the splats are the paper's cylinders and its test is kept: with cylinders the stack surfaces raise the
+/// false positives to 0.59 % / 0.84 % (the stacks beside the silhouette), so they stay off there.
 template <typename ConcurrencyTag = CGAL::Parallel_if_available_tag, typename PointRange,
           typename NP = CGAL::parameters::Default_named_parameters,
           typename = std::enable_if_t<!std::is_same<PointRange, Splat_cloud>::value>>
@@ -120,13 +128,14 @@ Collision_result collide(const PointRange& a, const PointRange& b, const Camera&
   options.early_rejection = choose_parameter(get_parameter(np, internal_np::early_rejection_t{}), true);
   options.all_colliding_pixels = choose_parameter(get_parameter(np, internal_np::all_colliding_pixels_t{}), true);
   options.solid = choose_parameter(get_parameter(np, internal_np::solid_t{}), false);
-  options.stack_surfaces = choose_parameter(get_parameter(np, internal_np::stack_surfaces_t{}), false);
   options.parallel = std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value;
   const Progress_callback callback = choose_parameter(get_parameter(np, CGAL::internal_np::callback), Progress_callback());
   // Progress: the radius estimations (when made) 0-25 % and 25-50 %, the query the rest.
   const double begin = internal::estimates_radii(np) ? 0.5 : 0.0;
   const Splat_cloud sa = internal::make_splat_cloud<ConcurrencyTag>(a, np, callback, 0.0, 0.25);
   const Splat_cloud sb = internal::make_splat_cloud<ConcurrencyTag>(b, np, callback, 0.25, 0.5);
+  const bool oriented = !sa.normals.empty() && !sb.normals.empty();
+  options.stack_surfaces = choose_parameter(get_parameter(np, internal_np::stack_surfaces_t{}), oriented);
   options.callback = internal::sub_progress(callback, begin, 1.0);
   return collide(sa, sb, camera, options);
 }

@@ -4,6 +4,7 @@
 #define PMORPH_COLLISION_SPLAT_CLOUD_H
 
 #include <pmorph/error.h>
+#include <pmorph/internal/is_point_set_3.h>
 #include <pmorph/internal/sub_progress.h>
 #include <pmorph/named_parameters.h>
 #include <pmorph/point_cloud.h>
@@ -26,6 +27,10 @@ PMORPH_ADD_NAMED_PARAMETER(radius_neighbors_t, radius_neighbors)
 PMORPH_ADD_NAMED_PARAMETER(radius_scale_t, radius_scale)
 /// Multiplies every radius, however obtained (default 1): the "splat scale" of the paper's Table 3.
 PMORPH_ADD_NAMED_PARAMETER(splat_scale_t, splat_scale)
+/// Oriented discs along the points' normals (true) or the paper's view-aligned cylinders (false). Default:
+/// true when the range carries normals (a `normal_map`, or a `CGAL::Point_set_3` with a normal property),
+/// false otherwise; true without normals fits them (estimate_normals: PCA of 10 neighbours).
+PMORPH_ADD_NAMED_PARAMETER(oriented_splats_t, oriented_splats)
 
 namespace pmorph {
 
@@ -65,7 +70,6 @@ void estimate_normals(Splat_cloud& cloud, unsigned int k = 10, bool parallel = t
 
 namespace internal {
 
-/// Reads the points of any range through its point map (CGAL's helper: Point_set_3 works with no map) and
 /// True when make_splat_cloud estimates the radii from the points (no splat_radius, no splat_radius_map).
 template <typename NP>
 bool estimates_radii(const NP& np) {
@@ -74,9 +78,27 @@ bool estimates_radii(const NP& np) {
          CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::splat_radius_t{}), 0.0) == 0;
 }
 
-/// Reads the points of any range through its point map (CGAL's helper: Point_set_3 works with no map) and
-/// the radius options of `np` (splat_radius, splat_radius_map, else k-nearest-neighbour estimate, which
-/// reports to `callback` as fractions in [begin, end]: Operation_cancelled when it stops).
+/// True when the range carries normals: a normal_map given, or a CGAL::Point_set_3 with a normal property.
+template <typename PointRange, typename NP>
+bool has_normals(const PointRange& points, const NP&) {
+  if constexpr (Is_point_set_3<PointRange>::value)
+    return !CGAL::parameters::is_default_parameter<NP, CGAL::internal_np::normal_t>::value || points.has_normal_map();
+  else
+    return CGAL::Point_set_processing_3_np_helper<PointRange, NP>::has_normal_map();
+}
+
+/// True when make_splat_cloud makes oriented splats (the oriented_splats parameter, else has_normals).
+template <typename PointRange, typename NP>
+bool makes_oriented_splats(const PointRange& points, const NP& np) {
+  return CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::oriented_splats_t{}),
+                                            has_normals(points, np));
+}
+
+/// Reads the points of any range through its point map (CGAL's helper: Point_set_3 works with no map), the
+/// normals when oriented splats are made (makes_oriented_splats: through the normal map, else fitted by
+/// estimate_normals) and the radius options of `np` (splat_radius, splat_radius_map, else
+/// k-nearest-neighbour estimate, which reports to `callback` as fractions in [begin, end]:
+/// Operation_cancelled when it stops).
 template <typename ConcurrencyTag, typename PointRange, typename NP>
 Splat_cloud make_splat_cloud(const PointRange& points, const NP& np, const Progress_callback& callback = {},
                              double begin = 0, double end = 1) {
@@ -88,6 +110,23 @@ Splat_cloud make_splat_cloud(const PointRange& points, const NP& np, const Progr
   for (const auto& element : points) {
     const auto& p = get(point_map, element);
     cloud.points.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+  }
+  constexpr bool parallel = std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value;
+  if (makes_oriented_splats(points, np) && !cloud.points.empty()) {
+    bool read = false;
+    if constexpr (Helper::has_normal_map()) {
+      if (has_normals(points, np)) {
+        const auto normal_map = Helper::get_normal_map(points, np);
+        for (const auto& element : points) {
+          const auto& n = get(normal_map, element);
+          const Vector3 normal(CGAL::to_double(n.x()), CGAL::to_double(n.y()), CGAL::to_double(n.z()));
+          // Zero or non-finite normals stay so: Splat_cloud::validate names them.
+          cloud.normals.push_back(normal.norm() > 0 ? Vector3(normal.normalized()) : normal);
+        }
+        read = true;
+      }
+    }
+    if (!read) estimate_normals(cloud, 10, parallel);
   }
   const double splat_scale = choose_parameter(get_parameter(np, internal_np::splat_scale_t{}), 1.0);
   if (!(splat_scale > 0)) throw Parameter_error("splat_scale: must be positive");
@@ -103,8 +142,7 @@ Splat_cloud make_splat_cloud(const PointRange& points, const NP& np, const Progr
     const unsigned int k = choose_parameter(get_parameter(np, internal_np::radius_neighbors_t{}), 7u);
     const double scale = choose_parameter(get_parameter(np, internal_np::radius_scale_t{}), 0.65);
     if (!cloud.points.empty())
-      estimate_radii(cloud, k, scale, splat_scale, std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value,
-                     sub_progress(callback, begin, end));
+      estimate_radii(cloud, k, scale, splat_scale, parallel, sub_progress(callback, begin, end));
   }
   return cloud;
 }

@@ -3,6 +3,7 @@
 #define PMORPH_PSS_PROJECT_POINTS_H
 
 #include <pmorph/error.h>
+#include <pmorph/internal/is_point_set_3.h>
 #include <pmorph/internal/parallel.h>
 #include <pmorph/internal/spatial_order.h>
 #include <pmorph/internal/sub_progress.h>
@@ -26,11 +27,6 @@ PMORPH_ADD_NAMED_PARAMETER(pss_parameters_t, pss_parameters)
 
 namespace pmorph {
 namespace internal {
-
-template <typename T>
-struct Is_point_set_3 : std::false_type {};
-template <typename P, typename V>
-struct Is_point_set_3<CGAL::Point_set_3<P, V>> : std::true_type {};
 
 /// Positions of a range through its point map (CGAL::Point_set_3 needs none), in double precision. A range
 /// of pmorph::Vector3 with no point map is taken as is.

@@ -74,6 +74,16 @@ if(PMORPH_SANITIZE MATCHES "address")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/lib/io/normal_estimation.cpp PROPERTIES
                               COMPILE_OPTIONS -fno-sanitize-address-use-after-scope)
 endif()
+# At the sanitizer trees' -O1 clang leaves Eigen's small expression kernels (EIGEN_STRONG_INLINE, plain
+# `inline`) as calls, each an instrumented frame: the PSS fits (APSS's 4-vector sums over every
+# neighbour) ran 100x slower than Release. Forcing them inline in the PSS units keeps every check (ASan and
+# UBSan instrument the code after inlining) and takes DegenerateClouds.DilationGivesAResultOrAnInputError
+# from 57.0 to 11.1 s of CPU under ASan (apss.cpp compiles in 5.4 s instead of 4.7 s).
+if(PMORPH_SANITIZE)
+  file(GLOB PMORPH_PSS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/pss/*.cpp)
+  set_source_files_properties(${PMORPH_PSS_SOURCES} PROPERTIES
+                              COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
+endif()
 target_include_directories(pmorph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

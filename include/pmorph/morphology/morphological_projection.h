@@ -132,6 +132,7 @@ class Morphological_projector {
   double coarse_minimum(const Vector3& x, Vector3* argmin) const;
   double unrepresented_minimum(const Vector3& x, const Fit& fit, double threshold, std::size_t& arg) const;
   bool behind_nearest_sample(const Vector3& x) const;
+  bool behind_rim_sample(const Vector3& x, std::size_t i) const;  // x behind sample i's tangent plane: at a rim?
   void to_original_indices(Morphological_projection& r) const;
   void refine_center(const Vector3& x, Morphological_mode& mode, bool on_surface) const;
   enum class Free_step { converged, moved, failed };

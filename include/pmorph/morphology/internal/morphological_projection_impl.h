@@ -279,6 +279,29 @@ bool Morphological_projector<E>::behind_nearest_sample(const Vector3& x) const {
   return (x - points_[i]).dot(normal) < 0;
 }
 
+// The exact fit's centre is sample i with its own normal, x behind its tangent plane. At the rim of a thin
+// sheet (an erosion's, in an opening) that normal is one side's, and the half of the rim's cap beyond its
+// plane counted as inside: step() pushed those points through the centre, they converged onto points already
+// taken and the opening's caps were left bare (coverage p99 0.75 -> 1.81 spacings at the goal size,
+// benchmark/README.md). Where the normals within sigma of the sample spread by more than 120 degrees (a
+// rim, or a sheet thinner than sigma) the side of its pseudo-normal's plane decides, as in
+// behind_nearest_sample(). We chose that bound to leave edges up to 120 degrees as they were: at fandisk's
+// right-angled edges the pseudo-normal moved samples of the closing's dilation (9dafddb, reverted) and its
+// crease recall fell from 0.976 to 0.933 in test_closing_opening by the sampling's chance (two crease points
+// 1.002 and 1.03 spacings from a sample), not by a bias; where the normals are that close the own plane errs
+// only on the narrow end of a cap. Only an `inside` answer is checked: the reverse error (a point inside a
+// sheet taken as outside) lies within the surface's support, where the surface decides (inside()).
+template <typename E>
+bool Morphological_projector<E>::behind_rim_sample(const Vector3& x, std::size_t i) const {
+  Vector3 normal = Vector3::Zero();
+  double spread = 1;  // the lowest cosine between sample i's normal and a neighbour's
+  fine_.for_each_in_ball(points_[i], sigma_, [&](std::size_t j, double) {
+    normal += normals_[j];
+    spread = std::min(spread, normals_[j].dot(normals_[i]));
+  });
+  return !(spread < -0.5) || (x - points_[i]).dot(normal) < 0;
+}
+
 // Eq. 10, normalised (PAPER-NOTES): c <- sum w_i p_i / sum w_i with
 // w_i = exp(-|c - p_i|^2 / sigma^2) exp(-(v_i^2 - v_min^2) / sigma_b^2), v_i = B_{p_i}(x) - gamma >= 0
 // (the offset gamma of Eq. 37 makes the objective a density). Subtracting v_min only rescales all weights
@@ -363,9 +386,13 @@ template <typename E>
 bool Morphological_projector<E>::inside(const Vector3& x, const Morphological_mode& mode) const {
   if (surface_ && (x - mode.center).squaredNorm() < support_ * support_ && surface_->is_defined_at(x))
     return sign_ * surface_->value(x) < 0;
-  // For a ball the fitted centre is the closest surface point, so its tangent plane decides. Other elements
-  // reach x from centres that need not be close to it (a cube's face slides over a whole patch).
-  if constexpr (E::is_euclidean_ball) return (x - mode.center).dot(mode.normal) < 0;
+  // For a ball the fitted centre is the closest surface point, so its tangent plane decides (at a rim, its
+  // pseudo-normal's: behind_rim_sample()). Other elements reach x from centres that need not be close to it (a
+  // cube's face slides over a whole patch).
+  if constexpr (E::is_euclidean_ball) {
+    const bool behind = (x - mode.center).dot(mode.normal) < 0;
+    return behind && (closest_.empty() || behind_rim_sample(x, mode.best_sample));
+  }
   return behind_nearest_sample(x);
 }
 

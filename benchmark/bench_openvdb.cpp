@@ -11,6 +11,8 @@
 //                         another case, e.g. `profile 1 0.0096 0.002` for Table 2's finest d-cover;
 //   table2                ball dilation at d-covers 0.002 ... 0.02 (spacing = voxel = d x diagonal), pmorph from the
 //                         paper's 13k-point input and from the mesh sampled at 2/3 d, 2 threads (Table 2, row (c));
+//   vdb-sweep [k ...]     OpenVDB's closing and opening alone at voxel = 0.3 % / k (default k = 1 1.5 2), 2 threads,
+//                         with their errors: the voxel at which OpenVDB reaches pmorph's accuracy, and its time;
 // optional last argument --write DIR: the outputs as PLY (pmorph) and OFF (OpenVDB) for `pmorph render`.
 // Accuracy: dilation |signed distance to the mesh - s|; closing / opening |distance to the exact boundary of the
 // dilation / erosion - s| (Offset_boundary_reference); over pmorph's points and OpenVDB's mesh vertices alike,
@@ -280,6 +282,30 @@ void compare(const Fandisk& fandisk, const Point_set& input, const Vdb_mesh& mes
   print_load();
 }
 
+// OpenVDB alone at voxels finer than pmorph's spacing, 2 threads: the voxel at which the level set's error
+// reaches pmorph's (closing RMS 6.7e-5, opening 1.4e-4 at the goal size) and what that costs, so that
+// "faster at equal accuracy" is measured rather than assumed.
+void openvdb_voxel_sweep(const Fandisk& fandisk, const Vdb_mesh& mesh, const Offset_boundary_reference& dilated,
+                         const Offset_boundary_reference& eroded, double s, double h, const std::vector<double>& divisors) {
+  const double diagonal = fandisk.diagonal();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+  std::printf("\n### OpenVDB alone, 2 threads, voxel = spacing / k\n\n");
+  std::printf("| operation | k | voxel (of the diagonal) | wall s | CPU s | vertices | RMS | p99 | max |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (Operation op : {Operation::closing, Operation::opening}) {
+    for (double k : divisors) {
+      Vdb_mesh out;
+      const Timing t = timed([&] { out = openvdb_morphology(mesh, op, s, h / k); });
+      const std::vector<Vector3> x = vertices(out);
+      const Error_stats e = op == Operation::closing ? dilated.error(x, s, diagonal) : eroded.error(x, s, diagonal);
+      std::printf("| %s | %.3g | %.3g | %.2f | %.2f | %zu | %s |\n", name(op), k, h / k / diagonal, t.wall, t.cpu,
+                  x.size(), format_stats(e).c_str());
+      std::fflush(stdout);
+    }
+  }
+  print_load();
+}
+
 // Row (c) of Table 2. pmorph twice: from the paper's 13k-point input (its error is then the input's, RMS ~1e-3),
 // and from the mesh like OpenVDB, sampled by pmorph's mesh sampler at 2/3 of the d-cover (the ratio of
 // `dilate`: input 0.2 %, spacing 0.3 %), so that the accuracies are comparable; the sampling time is given
@@ -373,6 +399,12 @@ int main(int argc, char** argv) {
             [&](const std::vector<Vector3>& x) { return dilated.error(x, s, diagonal); }, nullptr, write_dir);
     compare(fandisk, input, mesh, Operation::opening, s, h, repeats,
             [&](const std::vector<Vector3>& x) { return eroded.error(x, s, diagonal); }, nullptr, write_dir);
+  } else if (what == "vdb-sweep") {
+    std::vector<double> divisors;
+    for (std::size_t i = 1; i < args.size(); ++i) divisors.push_back(std::atof(args[i].c_str()));
+    if (divisors.empty()) divisors = {1, 1.5, 2};
+    const Offset_boundary_reference dilated(fandisk, samples, s), eroded(fandisk, samples, -s);
+    openvdb_voxel_sweep(fandisk, mesh, dilated, eroded, s, h, divisors);
   } else if (what == "profile") {
     // pmorph::dilate alone (no OpenVDB, no accuracy measure): its time breakdown, for profilers.
     for (int threads : {1, 2}) {
@@ -387,7 +419,7 @@ int main(int argc, char** argv) {
     }
     print_load();
   } else {
-    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2|profile] [repeats] [input spacing (profile) | dense (close-open)] [--write DIR]\n");
+    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2|profile|vdb-sweep] [repeats | voxel divisors (vdb-sweep)] [input spacing (profile) | dense (close-open)] [--write DIR]\n");
     return 2;
   }
   return 0;

@@ -862,15 +862,16 @@ void run_collision_benchmark(const Collision_benchmark_options& options, std::os
             << fixed(median(m.fp_separations) / r, 3) << " |\n";
       }
     }
-    // Fig. 8 (error against distance: solid lines the paper's test, dashed the solid mode) and Fig. 10
-    // (frame time against distance: solid lines TLDI, dashed the k-d tree); one colour per model.
+    // Fig. 8 (error against distance: solid lines the stack spans, the configuration the defaults answer with,
+    // dashed the paper's test; the solid mode is in the CSV) and Fig. 10 (frame time against distance: solid
+    // lines TLDI, dashed the k-d tree); one colour per model.
     const Rgb colours[] = {{31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189}};
     std::vector<internal::Plot_series> fig8, fig10;
     for (std::size_t k = 0; k < summaries.size(); ++k) {
       const auto& s = summaries[k];
       const Rgb c = colours[k % 4];
-      fig8.push_back({s.distance, s.error, c, false});
-      fig8.push_back({s.distance, s.solid_error, c, true});
+      fig8.push_back({s.distance, s.stack_error, c, false});
+      fig8.push_back({s.distance, s.error, c, true});
       fig10.push_back({s.distance, s.frame_ms, c, false});
       if (options.baseline) fig10.push_back({s.distance, s.kd_frame_ms, c, true});
     }

@@ -9,8 +9,9 @@
 //                         breakdown (Morphology_report) and a hash of the output (bit-identity across versions and
 //                         threads); `input` and `spacing` (fractions of the diagonal, default 0.002 0.003) choose
 //                         another case, e.g. `profile 1 0.0096 0.002` for Table 2's finest d-cover;
-//   table2                ball dilation at d-covers 0.002 ... 0.02 (spacing = voxel = d x diagonal), pmorph from the
-//                         paper's 13k-point input and from the mesh sampled at 2/3 d, 2 threads (Table 2, row (c));
+//   table2 [threads [ratio]]  ball dilation at d-covers 0.002 ... 0.02 (spacing = voxel = d x diagonal), pmorph from
+//                         the paper's 13k-point input and from the mesh sampled at ratio x d (default 2/3) by the
+//                         Poisson-disk and by the stratified sampler, `threads` threads (default 2) (Table 2, row (c));
 //   vdb-sweep [k ...]     OpenVDB's closing and opening alone at voxel = 0.3 % / k (default k = 1 1.5 2), 2 threads,
 //                         with their errors: the voxel at which OpenVDB reaches pmorph's accuracy, and its time;
 // optional last argument --write DIR: the outputs as PLY (pmorph) and OFF (OpenVDB) for `pmorph render`.
@@ -306,50 +307,61 @@ void openvdb_voxel_sweep(const Fandisk& fandisk, const Vdb_mesh& mesh, const Off
   print_load();
 }
 
-// Row (c) of Table 2. pmorph twice: from the paper's 13k-point input (its error is then the input's, RMS ~1e-3),
-// and from the mesh like OpenVDB, sampled by pmorph's mesh sampler at 2/3 of the d-cover (the ratio of
-// `dilate`: input 0.2 %, spacing 0.3 %), so that the accuracies are comparable; the sampling time is given
-// beside the dilation's and counted in that row's ratio (OpenVDB's time includes its mesh-to-volume step).
-void table2(const Fandisk& fandisk, const Vdb_mesh& mesh, const std::string& write_dir) {
+// Row (c) of Table 2. pmorph three times: from the paper's 13k-point input (its error is then the input's, RMS
+// ~1e-3), and from the mesh like OpenVDB, sampled at `ratio` (default 2/3) of the d-cover (the ratio of
+// `dilate`: input 0.2 %, spacing 0.3 %) so that the accuracies are comparable, once by the default Poisson-disk
+// sampler (sample elimination) and once by the stratified one; the sampling time is given beside the
+// dilation's and counted in those rows' ratios (OpenVDB's time includes its mesh-to-volume step).
+void table2(const Fandisk& fandisk, const Vdb_mesh& mesh, double ratio, int threads, const std::string& write_dir) {
   const double diagonal = fandisk.diagonal(), s = 0.03 * diagonal;
   const pmorph::Oriented_point_cloud samples = fandisk.sample(0.0096);  // ~13k points, the paper's input size
   const Point_set input = to_point_set(samples);
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-  std::printf("\n### Table 2 (c): ball dilation s = 3 %%, pmorph from %zu samples and from the mesh sampled at 2/3 of "
-              "the d-cover, OpenVDB from the exact mesh, 2 threads\n\n",
-              samples.size());
-  std::printf("| d-cover | method | input | output | wall s | CPU s | RMS | p99 | max | OpenVDB / pmorph wall |\n");
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  std::printf("\n### Table 2 (c): ball dilation s = 3 %%, pmorph from %zu samples and from the mesh sampled at %.3g of "
+              "the d-cover, OpenVDB from the exact mesh, %d thread%s\n\n",
+              samples.size(), ratio, threads, threads == 1 ? "" : "s");
+  std::printf("| d-cover | method | input | output | wall s | CPU s | RMS | p99 | max | OpenVDB / pmorph wall "
+              "(mesh rows: dilation alone / with sampling) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   for (double d : {0.002, 0.004, 0.01, 0.02}) {
     const double h = d * diagonal;
-    Oriented_points pout, mout;
+    Oriented_points pout;
     Vdb_mesh vout;
-    pmorph::Oriented_point_cloud fine;
-    Point_set fine_input;
     const Timing tp = timed([&] { pout = pmorph_morphology(input, Operation::dilation, s, h); });
-    const Timing ts = timed([&] {
-      fine = fandisk.sample(d * 2 / 3);
-      fine_input = to_point_set(fine);
-    });
-    const Timing tm = timed([&] { mout = pmorph_morphology(fine_input, Operation::dilation, s, h); });
     const Timing tv = timed([&] { vout = openvdb_morphology(mesh, Operation::dilation, s, h); });
-    const Error_stats ep = dilation_error(fandisk, positions(pout), s), em = dilation_error(fandisk, positions(mout), s),
-                      ev = dilation_error(fandisk, vertices(vout), s);
+    const Error_stats ep = dilation_error(fandisk, positions(pout), s), ev = dilation_error(fandisk, vertices(vout), s);
     std::printf("| %.3f | pmorph (13k points) | %zu points | %zu | %.2f | %.2f | %s | %.2f |\n", d, samples.size(),
                 pout.size(), tp.wall, tp.cpu, format_stats(ep).c_str(), tv.wall / tp.wall);
-    std::printf("| %.3f | pmorph (mesh sampled at %.4f) | %zu points | %zu | %.2f + %.2f sampling | %.2f + %.2f | %s | "
-                "%.2f |\n",
-                d, d * 2 / 3, fine.size(), mout.size(), tm.wall, ts.wall, tm.cpu, ts.cpu, format_stats(em).c_str(),
-                tv.wall / (tm.wall + ts.wall));
+    char tag[32];
+    std::snprintf(tag, sizeof tag, "%.3f", d);
+    for (const auto method : {pmorph::Mesh_sampling_method::sample_elimination, pmorph::Mesh_sampling_method::stratified}) {
+      const bool stratified = method == pmorph::Mesh_sampling_method::stratified;
+      Oriented_points mout;
+      pmorph::Oriented_point_cloud fine;
+      Point_set fine_input;
+      const Timing ts = timed([&] {
+        pmorph::Mesh_sampling_options options;
+        options.spacing_fraction = d * ratio;
+        options.method = method;
+        fine = pmorph::sample_triangle_mesh(fandisk.mesh, options);
+        fine_input = to_point_set(fine);
+      });
+      const Timing tm = timed([&] { mout = pmorph_morphology(fine_input, Operation::dilation, s, h); });
+      const Error_stats em = dilation_error(fandisk, positions(mout), s);
+      std::printf("| %.3f | pmorph (mesh, %s at %.4f) | %zu points | %zu | %.2f + %.2f sampling | %.2f + %.2f | %s | "
+                  "%.2f / %.2f |\n",
+                  d, stratified ? "stratified" : "Poisson disk", d * ratio, fine.size(), mout.size(), tm.wall, ts.wall,
+                  tm.cpu, ts.cpu, format_stats(em).c_str(), tv.wall / tm.wall, tv.wall / (tm.wall + ts.wall));
+      if (!write_dir.empty())
+        pmorph::write_point_cloud(write_dir + "/table2_pmorph_mesh_" + (stratified ? "stratified_" : "") + tag + ".ply",
+                                  to_cloud(mout));
+    }
     std::printf("| %.3f | OpenVDB (mesh) | %zu triangles | %zu vertices | %.2f | %.2f | %s | |\n", d,
                 mesh.triangles.size(), vout.points.size(), tv.wall, tv.cpu, format_stats(ev).c_str());
     std::fflush(stdout);
     if (!write_dir.empty()) {
-      char tag[32];
-      std::snprintf(tag, sizeof tag, "%.3f", d);
       pmorph::write_point_cloud(write_dir + "/table2_pmorph_" + tag + ".ply", to_cloud(pout));
-      pmorph::write_point_cloud(write_dir + "/table2_pmorph_mesh_" + tag + ".ply", to_cloud(mout));
       write_vdb_mesh(write_dir + "/table2_openvdb_" + tag + ".off", vout);
     }
   }
@@ -371,7 +383,12 @@ int main(int argc, char** argv) {
   const double diagonal = fandisk.diagonal(), s = 0.03 * diagonal;
   double h = 0.003 * diagonal;
   if (what == "table2") {
-    table2(fandisk, mesh, write_dir);
+    const double ratio = args.size() > 2 ? std::atof(args[2].c_str()) : 2.0 / 3.0;
+    if (!(ratio > 0)) {
+      std::fprintf(stderr, "table2: the sampling ratio must be positive, got '%s'\n", args[2].c_str());
+      return 2;
+    }
+    table2(fandisk, mesh, ratio, args.size() > 1 ? std::max(1, std::atoi(args[1].c_str())) : 2, write_dir);
     return 0;
   }
   // The accuracy benchmark's input: pmorph's Poisson-disk sampler at 0.2 % of the diagonal.

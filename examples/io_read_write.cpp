@@ -1,5 +1,6 @@
 // Reading and writing point clouds with pmorph: write a generated cloud as binary PLY and XYZ, read it
-// back (checking it is bit-identical), read it into a CGAL::Point_set_3, and sample a mesh.
+// back (checking it is bit-identical), read it into a CGAL::Point_set_3, and sample a mesh (Poisson disk and
+// stratified).
 #include <pmorph/io/read_point_cloud.h>
 #include <pmorph/io/read_point_set.h>
 #include <pmorph/io/write_point_cloud.h>
@@ -61,5 +62,10 @@ int main() {
   pmorph::Oriented_point_cloud samples = pmorph::sample_triangle_soup(cube, sampling, &report);
   std::cout << "cube: " << samples.size() << " samples from " << report.candidates << " candidates\n";
   pmorph::write_point_cloud("cube_samples.ply", samples);
-  return samples.size() > 0 ? 0 : 1;
+  // The stratified method: the same count, one jittered sample per equal-area stratum, much faster and parallel
+  // but with larger gaps (no minimum distance); for large dense inputs.
+  sampling.method = pmorph::Mesh_sampling_method::stratified;
+  const pmorph::Oriented_point_cloud stratified = pmorph::sample_triangle_soup(cube, sampling);
+  std::cout << "cube, stratified: " << stratified.size() << " samples\n";
+  return samples.size() > 0 && stratified.size() > 0 ? 0 : 1;
 }

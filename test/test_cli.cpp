@@ -156,6 +156,33 @@ TEST_F(Cli, SampleWritesAPoissonDiskCloudDeterministically) {
   EXPECT_NEAR(double(nlohmann::json::parse(r.out)["parameters"]["spacing"]), 0.05 * std::sqrt(3.0), 1e-15);
 }
 
+TEST_F(Cli, SampleStratifiedGivesExactlyTheCountDeterministically) {
+  const std::string off = file("tetra.off");
+  std::ofstream(off) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::string args = "' --spacing 0.02 --seed 4 --sampling stratified";
+  Cli_run r = run("--threads 1 --json sample '" + off + "' -o '" + file("s1.ply") + args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["parameters"]["sampling"], "stratified");
+  const double area = 1.5 + std::sqrt(3.0) / 2;
+  const std::size_t n = j["output"]["points"];
+  EXPECT_EQ(double(n), std::round(2 * area / (std::sqrt(3.0) * 0.02 * 0.02)));  // exactly, not within 1
+  r = run("--threads 2 sample '" + off + "' -o '" + file("s2.ply") + args + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  pmorph::Read_options strict;
+  strict.require_normals = true;
+  const pmorph::Oriented_point_cloud a = pmorph::read_point_cloud(file("s1.ply"), strict),
+                                     b = pmorph::read_point_cloud(file("s2.ply"), strict);
+  ASSERT_EQ(a.size(), n);
+  ASSERT_EQ(b.size(), n);
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(a.points[i], b.points[i]);
+  // The default is the Poisson-disk sampler, and an unknown method is a usage error.
+  r = run("--json sample '" + off + "' -o '" + file("p.ply") + "' --spacing 0.02 --seed 4");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["parameters"]["sampling"], "poisson");
+  EXPECT_EQ(run("sample '" + off + "' -o '" + file("x.ply") + "' --sampling random").status, 2);
+}
+
 TEST_F(Cli, MeshInputsAreSampledWhenReadAsClouds) {
   PMORPH_REQUIRE_CGAL_DATA(mesh, "meshes/fandisk.off");
   Cli_run r = run("info '" + mesh + "' --json --sample-spacing 1%");

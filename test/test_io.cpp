@@ -24,6 +24,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <random>
 
 namespace {
@@ -499,6 +501,285 @@ TEST(MeshSampling, BadParameters) {
   soup.triangles = {{0, 1, 1}};
   EXPECT_THROW(pmorph::sample_triangle_soup(soup, options), Input_error);
   soup.triangles = {{0, 1, 7}};
+  EXPECT_THROW(pmorph::sample_triangle_soup(soup, options), Input_error);
+}
+
+// ----------------------------------------------------------------------------- stratified mesh sampling
+
+/// Area-uniform random points on the mesh from this test's own generator (std::mt19937_64, a fixed seed),
+/// independent of pmorph's samplers.
+std::vector<Vector3> uniform_points_on(const pmorph::Triangle_mesh& mesh, std::size_t count, std::uint64_t seed) {
+  std::vector<std::array<Vector3, 3>> triangles;
+  std::vector<double> cumulative_area;
+  double total_area = 0;
+  for (auto f : faces(mesh)) {
+    std::array<Vector3, 3> t;
+    int k = 0;
+    for (auto v : vertices_around_face(halfedge(f, mesh), mesh)) {
+      const auto& p = mesh.point(v);
+      t[std::size_t(k++)] = Vector3(p.x(), p.y(), p.z());
+    }
+    total_area += 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm();
+    triangles.push_back(t);
+    cumulative_area.push_back(total_area);
+  }
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Vector3> points;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t t = std::min<std::size_t>(
+        std::size_t(std::lower_bound(cumulative_area.begin(), cumulative_area.end(), unit(rng) * total_area) -
+                    cumulative_area.begin()),
+        triangles.size() - 1);
+    const double a = std::sqrt(unit(rng)), b = unit(rng);
+    points.push_back((1 - a) * triangles[t][0] + a * (1 - b) * triangles[t][1] + a * b * triangles[t][2]);
+  }
+  return points;
+}
+
+/// Distance from q to the nearest of `points`, brute force over the cells of a uniform grid of cell `cell`
+/// (rings searched until the nearest found is certain; independent of pmorph's neighbour search).
+class Brute_nearest {
+ public:
+  Brute_nearest(const std::vector<Vector3>& points, double cell) : points_(points), cell_(cell) {
+    for (std::size_t i = 0; i < points.size(); ++i) cells_[key(points[i])].push_back(i);
+  }
+  double distance(const Vector3& q) const {
+    const auto c = key(q);
+    double best = HUGE_VAL;
+    for (long ring = 0;; ++ring) {
+      // Every point outside the rings searched so far is farther than ring * cell.
+      if (best <= double(ring - 1) * cell_ && ring > 0) return best;
+      if (ring > 64) return best;
+      for (long dx = -ring; dx <= ring; ++dx)
+        for (long dy = -ring; dy <= ring; ++dy)
+          for (long dz = -ring; dz <= ring; ++dz) {
+            if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != ring) continue;
+            const auto it = cells_.find({c[0] + dx, c[1] + dy, c[2] + dz});
+            if (it == cells_.end()) continue;
+            for (std::size_t i : it->second) best = std::min(best, (points_[i] - q).norm());
+          }
+    }
+  }
+
+ private:
+  std::array<long, 3> key(const Vector3& p) const {
+    return {long(std::floor(p.x() / cell_)), long(std::floor(p.y() / cell_)), long(std::floor(p.z() / cell_))};
+  }
+  const std::vector<Vector3>& points_;
+  double cell_;
+  std::map<std::array<long, 3>, std::vector<std::size_t>> cells_;
+};
+
+pmorph::Mesh_sampling_options stratified_options(double spacing_fraction, std::uint64_t seed) {
+  pmorph::Mesh_sampling_options options;
+  options.method = pmorph::Mesh_sampling_method::stratified;
+  options.spacing_fraction = spacing_fraction;
+  options.seed = seed;
+  return options;
+}
+
+const Sampling_case& fandisk_stratified() {
+  static Sampling_case c = [] {
+    Sampling_case s;
+    const std::string path = pmorph_test::cgal_data("meshes/fandisk.off");
+    if (path.empty()) return s;
+    s.mesh = pmorph::read_triangle_mesh(path);
+    s.samples = pmorph::sample_triangle_mesh(s.mesh, stratified_options(0.005, 3), &s.report);
+    s.spacing = s.report.spacing;
+    return s;
+  }();
+  return c;
+}
+
+TEST(MeshSampling, StratifiedGivesExactlyNSamplesOnTheirFacesWithTheirNormals) {
+  PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
+  const auto& c = fandisk_stratified();
+  const double h = c.spacing;
+  // Exactly the hexagonal packing's count, rounded.
+  const double expected = 2 * c.report.surface_area / (std::sqrt(3.0) * h * h);
+  EXPECT_EQ(double(c.samples.size()), std::round(expected));
+  EXPECT_EQ(c.report.candidates, c.samples.size());
+  ASSERT_EQ(c.report.triangle_of_sample.size(), c.samples.size());
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<pmorph::Triangle_mesh>;
+  CGAL::AABB_tree<CGAL::AABB_traits<CGAL::Epick, Primitive>> tree(faces(c.mesh).first, faces(c.mesh).second, c.mesh);
+  std::vector<pmorph::Triangle_mesh::Face_index> face_list(faces(c.mesh).begin(), faces(c.mesh).end());
+  double worst = 0;
+  for (std::size_t i = 0; i < c.samples.size(); ++i) {
+    const Vector3& p = c.samples.points[i];
+    const CGAL::Epick::Point_3 q(p.x(), p.y(), p.z());
+    worst = std::max(worst, std::sqrt(tree.squared_distance(q)));
+    const auto f = face_list[c.report.triangle_of_sample[i]];
+    const auto n = CGAL::Polygon_mesh_processing::compute_face_normal(f, c.mesh);
+    ASSERT_GT(c.samples.normals[i].dot(Vector3(n.x(), n.y(), n.z())), 1 - 1e-12) << "sample " << i;
+    const auto hf = halfedge(f, c.mesh);
+    CGAL::Epick::Triangle_3 t(c.mesh.point(source(hf, c.mesh)), c.mesh.point(target(hf, c.mesh)),
+                              c.mesh.point(target(next(hf, c.mesh), c.mesh)));
+    ASSERT_LT(std::sqrt(CGAL::squared_distance(q, t)), 1e-12) << "sample " << i;
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
+// The stratification's own bound: the surface is one line of N strata of equal area (triangles one after the
+// other, each a contiguous interval), one uniform sample per stratum. A region that is one interval of that
+// line, of area a (a / (A / N) strata), holds every stratum wholly inside it and at most two partial ones, so
+// its count differs from a N / A by less than 2, whatever the seed (an independent uniform sampler's count
+// would spread by sqrt(a N / A)). Such regions are the triangles, and inside a triangle the cells of its
+// regular 4^L-split (the curve runs through each cell before the next).
+TEST(MeshSampling, StratifiedCountsFollowTheAreaWithinTwo) {
+  PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
+  const auto& c = fandisk_stratified();
+  const double per_area = double(c.samples.size()) / c.report.surface_area;
+  std::vector<double> count(num_faces(c.mesh), 0.0);
+  for (std::size_t t : c.report.triangle_of_sample) ++count[t];
+  double worst = 0, chi2 = 0;
+  std::size_t k = 0;
+  for (auto f : faces(c.mesh)) {
+    const double expected = CGAL::Polygon_mesh_processing::face_area(f, c.mesh) * per_area;
+    worst = std::max(worst, std::abs(count[k] - expected));
+    chi2 += (count[k] - expected) * (count[k] - expected) / expected;
+    ++k;
+  }
+  EXPECT_LT(worst, 2.0);
+  RecordProperty("fandisk_worst_triangle_count_error", std::to_string(worst));
+  RecordProperty("fandisk_triangle_chi2_over_triangles", std::to_string(chi2 / double(k)));
+
+  // One scalene, oblique triangle, with zero-area ones before, between and after (never sampled): the cells of
+  // its 4^L-split, by barycentric coordinates (cell (i, j, up or down) of the lattice of 2^L steps).
+  pmorph::Triangle_soup soup;
+  soup.vertices = {{0.1, -0.2, 0.3}, {3.0, 0.5, 0.2}, {1.0, 2.0, 1.4}, {2.0, 2.0, 2.0}};
+  soup.triangles = {{3, 3, 3}, {0, 1, 1}, {0, 1, 2}, {0, 0, 2}, {3, 1, 3}};
+  pmorph::Mesh_sampling_options options = stratified_options(0, 9);
+  options.spacing = 0.01;
+  pmorph::Mesh_sampling_report report;
+  const Oriented_point_cloud cloud = pmorph::sample_triangle_soup(soup, options, &report);
+  EXPECT_EQ(report.degenerate_triangles, 4u);
+  const Vector3 a = soup.vertices[0], b = soup.vertices[1], cc = soup.vertices[2];
+  const Vector3 normal = (b - a).cross(cc - a).normalized();
+  ASSERT_GT(cloud.size(), 30000u);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    ASSERT_EQ(report.triangle_of_sample[i], 2u);
+    ASSERT_GT(cloud.normals[i].dot(normal), 1 - 1e-15);
+  }
+  for (int level = 1; level <= 5; ++level) {
+    const long steps = 1L << level;
+    std::map<std::array<long, 3>, double> cells;
+    for (const Vector3& p : cloud.points) {
+      // Barycentric coordinates of p (on the plane: its distance to it is checked below).
+      const Vector3 e0 = b - a, e1 = cc - a, d = p - a;
+      const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = d.dot(e0), d21 = d.dot(e1);
+      const double det = d00 * d11 - d01 * d01;
+      const double v = (d11 * d20 - d01 * d21) / det, w = (d00 * d21 - d01 * d20) / det, u = 1 - v - w;
+      ASSERT_LT(std::abs(d.dot(normal)), 1e-12);
+      ASSERT_GE(std::min({u, v, w}), -1e-12);
+      const long i = long(std::floor(u * double(steps))), j = long(std::floor(v * double(steps))),
+                 l = long(std::floor(w * double(steps)));
+      ++cells[{i, j, i + j + l == steps - 1 ? 1L : 0L}];  // upright cells: i + j + l = steps - 1
+    }
+    const double expected = double(cloud.size()) / double(steps * steps);
+    ASSERT_EQ(cells.size(), std::size_t(steps * steps)) << "level " << level;
+    double level_worst = 0;
+    for (const auto& cell : cells) level_worst = std::max(level_worst, std::abs(cell.second - expected));
+    EXPECT_LT(level_worst, 2.0) << "level " << level << ", " << expected << " samples expected per cell";
+  }
+}
+
+// Coverage: dense independent points on fandisk all have a sample nearby. Inside one triangle the samples of
+// an interval of the curve fill a compact patch (at most two adjacent cells of its 4-split of comparable
+// area); where a stratum straddles two triangles consecutive in the Morton order its sample may fall in the
+// other one, so the covering radius exceeds the Poisson-disk set's ~1.05 h. Measured with 2M points, seeds 3, 4
+// and 5 (Poisson disk in brackets): 1.32-1.35 h (1.05-1.06 h) at h = 0.5 % of the diagonal, 1.26-1.45 h
+// (1.00-1.04 h) at 1 %, 1.30-1.39 h (1.05-1.11 h) at 0.133 %; 99 % of the points within 0.88-0.91 h (0.72 h).
+// Bound: 1.5 h.
+TEST(MeshSampling, StratifiedCoveringRadius) {
+  PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
+  const auto& c = fandisk_stratified();
+  const double h = c.spacing;
+  const Brute_nearest nearest(c.samples.points, 2 * h);
+  double max_gap = 0;
+  for (const Vector3& q : uniform_points_on(c.mesh, 400000, 17)) max_gap = std::max(max_gap, nearest.distance(q));
+  EXPECT_LT(max_gap, 1.5 * h);
+  RecordProperty("max_gap_over_h", std::to_string(max_gap / h));
+}
+
+TEST(MeshSampling, StratifiedDeterministicForASeedWhateverTheThreads) {
+  pmorph::Triangle_soup cube;
+  for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  pmorph::Mesh_sampling_options options = stratified_options(0, 42);
+  options.spacing = 0.01;  // ~69k samples: 17 chunks of the parallel loop
+  Oriented_point_cloud one, two, other_seed;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = pmorph::sample_triangle_soup(cube, options);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    two = pmorph::sample_triangle_soup(cube, options);
+  }
+  ASSERT_GT(one.size(), 60000u);
+  expect_identical(one, two);
+  options.seed = 43;
+  other_seed = pmorph::sample_triangle_soup(cube, options);
+  ASSERT_EQ(other_seed.size(), one.size());
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) same += one.points[i] == other_seed.points[i];
+  EXPECT_EQ(same, 0u);
+}
+
+TEST(MeshSampling, StratifiedProgressAndCancellation) {
+  pmorph::Triangle_soup cube;
+  for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  pmorph::Mesh_sampling_options options = stratified_options(0, 1);
+  options.spacing = 0.004;  // ~430k samples
+  std::vector<double> reports;
+  std::mutex mutex;
+  options.callback = [&](double f) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    reports.push_back(f);
+    return true;
+  };
+  const Oriented_point_cloud all = pmorph::sample_triangle_soup(cube, options);
+  ASSERT_FALSE(reports.empty());
+  EXPECT_EQ(reports.front(), 0.0);
+  EXPECT_EQ(reports.back(), 1.0);
+  for (double cut : {0.0, 0.1, 0.5, 0.999}) {
+    double refused = -1;
+    options.callback = [&](double f) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (f < cut) return true;
+      if (refused < 0) refused = f;
+      return false;
+    };
+    EXPECT_THROW(pmorph::sample_triangle_soup(cube, options), pmorph::Operation_cancelled) << "cut at " << cut;
+    EXPECT_GE(refused, cut);
+  }
+}
+
+TEST(MeshSampling, StratifiedBadParameters) {
+  pmorph::Triangle_soup soup;
+  soup.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  soup.triangles = {{0, 1, 2}};
+  pmorph::Mesh_sampling_options options = stratified_options(0, 0);
+  options.spacing = -1;
+  EXPECT_THROW(pmorph::sample_triangle_soup(soup, options), pmorph::Parameter_error);
+  options.spacing = std::nan("");
+  EXPECT_THROW(pmorph::sample_triangle_soup(soup, options), pmorph::Parameter_error);
+  options.spacing = 1e-9;  // 1e18 samples: refused before any work, the estimate without candidates
+  try {
+    pmorph::sample_triangle_soup(soup, options);
+    ADD_FAILURE() << "no error";
+  } catch (const pmorph::Parameter_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("max_points"), std::string::npos) << message;
+    EXPECT_EQ(message.find("candidates"), std::string::npos) << message;
+  }
+  options.spacing = 10;  // larger than the triangle: one sample
+  EXPECT_EQ(pmorph::sample_triangle_soup(soup, options).size(), 1u);
+  soup.triangles = {{0, 1, 1}};
   EXPECT_THROW(pmorph::sample_triangle_soup(soup, options), Input_error);
 }
 

@@ -1,4 +1,4 @@
-// pmorph: uniform Poisson-disk sampling of triangle meshes, with exact face normals.
+// pmorph: uniform sampling of triangle meshes (Poisson disk or stratified), with exact face normals.
 #ifndef PMORPH_SAMPLING_MESH_SAMPLING_H
 #define PMORPH_SAMPLING_MESH_SAMPLING_H
 
@@ -19,12 +19,29 @@
 namespace pmorph {
 
 /// \ingroup PkgPmorphSampling
+/// How sample_triangle_soup() places its samples.
+enum class Mesh_sampling_method {
+  /// Poisson disk: weighted sample elimination (Yuksel 2015) of `oversampling` x N random candidates.
+  /// Nearest-neighbour distances around 0.8 h, covering radius about 1.05 h; sequential elimination (~20 us
+  /// per sample).
+  sample_elimination,
+  /// Stratified: one jittered sample in each of N strata of equal area along a space-filling order of the
+  /// surface (triangles in Morton order of their centroids, inside each triangle a continuous curve through
+  /// its recursive 4-split), so every sample is uniform over its own 1/N of the area and any triangle holds
+  /// its share of the N samples within less than 2. No minimum distance (samples of adjacent strata can be
+  /// close) and a covering radius of about 1.3-1.45 h, but exactly N samples, parallel, ~80x faster at
+  /// 680k samples. For inputs that need a dense sampling without holes rather than blue noise.
+  stratified
+};
+
+/// \ingroup PkgPmorphSampling
 struct Mesh_sampling_options {
   /// Target distance between neighbouring samples. 0: `spacing_fraction` times the bounding-box diagonal.
   double spacing = 0;
   double spacing_fraction = 0.005;
+  Mesh_sampling_method method = Mesh_sampling_method::sample_elimination;
   /// Candidates drawn per output sample before the elimination (Yuksel recommends 3 to 5; more is more
-  /// uniform and slower).
+  /// uniform and slower). Not used by the stratified method.
   double oversampling = 5;
   std::uint64_t seed = 0;
   /// Memory budget: Parameter_error, before any work, when the spacing would give more samples than this;
@@ -39,7 +56,7 @@ struct Mesh_sampling_options {
 struct Mesh_sampling_report {
   double spacing = 0;       ///< absolute spacing used
   double surface_area = 0;  ///< total area of the triangles
-  std::size_t candidates = 0;
+  std::size_t candidates = 0;  ///< candidates of the elimination (stratified: the samples)
   std::size_t degenerate_triangles = 0;  ///< zero-area triangles, never sampled
   /// For each sample, the index of the triangle it lies on.
   std::vector<std::size_t> triangle_of_sample;
@@ -55,7 +72,9 @@ struct Mesh_sampling_report {
 ///    sum_j (1 - d_ij / (2 r_max))^8 over neighbours closer than 2 r_max = h, until N remain. Distances
 ///    are clamped below at 2 r_min = h * 0.65 * (1 - (N/M)^1.5), the paper's weight limiting.
 /// The result is a Poisson-disk set whose nearest-neighbour distances concentrate around 0.8 h, every point
-/// exactly on a triangle with that triangle's normal. Deterministic for a given seed, whatever the thread
+/// exactly on a triangle with that triangle's normal. With `method = Mesh_sampling_method::stratified`, step 1
+/// draws the N samples themselves, one per stratum of area A / N (see Mesh_sampling_method), and there is
+/// no step 2. Deterministic for a given seed, whatever the thread
 /// count. Throws Parameter_error for a non-positive or non-finite spacing or oversampling < 1, or too many
 /// points; Input_error when the soup has no non-degenerate triangle, non-finite vertices or indices out of
 /// range; Operation_cancelled when the callback stops the work.

@@ -1,4 +1,5 @@
-// `pmorph sample MESH -o OUT [--spacing H]`: a Poisson-disk sampling of a mesh's surface with face normals.
+// `pmorph sample MESH -o OUT [--spacing H] [--sampling poisson|stratified]`: a Poisson-disk (or stratified)
+// sampling of a mesh's surface with face normals.
 #include "cli.h"
 #include "io_options.h"
 
@@ -12,6 +13,7 @@ namespace {
 
 struct Sample_options {
   std::string input, output, spacing = "0.5%";
+  std::string sampling = "poisson";
   double oversampling = 5;
   std::size_t max_points = Mesh_sampling_options().max_points;
   Output_options out;
@@ -26,6 +28,11 @@ const bool registered = register_command(
        sub.add_option("--spacing", options->spacing,
                       "Distance between neighbouring samples, absolute or % of the bounding-box diagonal")
            ->capture_default_str();
+       sub.add_option("--sampling", options->sampling,
+                      "poisson: Poisson disk by sample elimination; stratified: one jittered sample per equal-area "
+                      "stratum, as many samples, much faster and parallel, larger gaps (doc/io.md)")
+           ->capture_default_str()
+           ->check(CLI::IsMember({"poisson", "stratified"}));
        sub.add_option("--oversampling", options->oversampling,
                       "Candidates per sample before the elimination (more: more uniform, slower)")
            ->capture_default_str()
@@ -45,6 +52,8 @@ const bool registered = register_command(
            sampling.spacing_fraction = spacing.value / 100.0;
          else
            sampling.spacing = spacing.value;
+         sampling.method = options->sampling == "stratified" ? Mesh_sampling_method::stratified
+                                                             : Mesh_sampling_method::sample_elimination;
          sampling.oversampling = options->oversampling;
          sampling.max_points = options->max_points;
          sampling.seed = ctx.seed;
@@ -59,6 +68,7 @@ const bool registered = register_command(
                                 {"surface_area", report.surface_area}};
          ctx.report["parameters"] = {{"spacing", report.spacing},
                                      {"spacing_given", spacing.str()},
+                                     {"sampling", options->sampling},
                                      {"oversampling", options->oversampling},
                                      {"max_points", options->max_points},
                                      {"seed", ctx.seed}};

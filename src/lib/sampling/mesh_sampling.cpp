@@ -1,5 +1,5 @@
 // Mesh sampling: area-uniform candidates with exact face normals, thinned by weighted sample elimination
-// (Yuksel 2015) into a Poisson-disk set.
+// (Yuksel 2015) into a Poisson-disk set; or stratified samples along a space-filling order of the surface.
 #include <pmorph/sampling/mesh_sampling.h>
 
 #include <pmorph/internal/neighbor_search.h>
@@ -90,6 +90,111 @@ class Max_heap {
   std::vector<std::uint32_t> position_;
 };
 
+/// SplitMix64's finaliser: a well-mixed 64-bit hash, so that stratum i's jitter depends on (seed, i) only and
+/// any thread can draw it.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+/// 21 bits of each coordinate interleaved: the Morton code of a point of the unit cube.
+std::uint64_t morton(const Vector3& unit) {
+  auto spread = [](double c) {
+    std::uint64_t v = static_cast<std::uint64_t>(std::clamp(c, 0.0, 1.0) * double((1u << 21) - 1));
+    v = (v | (v << 32)) & 0x1f00000000ffffull;
+    v = (v | (v << 16)) & 0x1f0000ff0000ffull;
+    v = (v | (v << 8)) & 0x100f00f00f00f00full;
+    v = (v | (v << 4)) & 0x10c30c30c30c30c3ull;
+    v = (v | (v << 2)) & 0x1249249249249249ull;
+    return v;
+  };
+  return spread(unit.x()) | (spread(unit.y()) << 1) | (spread(unit.z()) << 2);
+}
+
+/// The point at fraction f in [0, 1) of the area of triangle (a, b, c) along a continuous space-filling curve
+/// that enters at a and leaves at c: the triangle's 4-split into the corner at a, the centre, the corner at
+/// b and the corner at c, each of a quarter of the area and entered where the previous one was left, taken
+/// recursively. Area-preserving, so a uniform f gives a uniform point; a short interval of f gives a compact
+/// patch. 20 levels: sub-triangles of 4^-20 of the area, whose centroid is taken.
+Vector3 point_on_curve(Vector3 a, Vector3 b, Vector3 c, double f) {
+  for (int level = 0; level < 20; ++level) {
+    const Vector3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+    f *= 4;
+    const int quarter = std::min(3, static_cast<int>(f));
+    f -= quarter;
+    switch (quarter) {
+      case 0: b = ab, c = ca; break;                  // (a, ab, ca): in at a, out at ca
+      case 1: a = ca, b = bc, c = ab; break;          // centre (ca, bc, ab): in at ca, out at ab
+      case 2: a = ab, c = bc; break;                  // (ab, b, bc): in at ab, out at bc
+      default: a = bc, b = ca; break;                 // (bc, ca, c): in at bc, out at c
+    }
+  }
+  return (a + b + c) / 3.0;
+}
+
+/// Stratified sampling: n samples, the i-th uniform in the i-th n-th of the area along the triangles in
+/// Morton order of their centroids and, inside each, point_on_curve's order. Every index is independent
+/// (hash-seeded jitter, binary search in the cumulative areas), hence parallel and deterministic.
+template <typename Poll>
+void stratified_samples(const Triangle_soup& soup, const std::vector<Vector3>& normals,
+                        const std::vector<double>& cumulative, const Vector3& lo, const Vector3& hi, std::size_t n,
+                        std::uint64_t seed, const Progress_callback& callback, Poll&& poll, Oriented_point_cloud& cloud,
+                        Mesh_sampling_report& r) {
+  const std::size_t nt = soup.triangles.size();
+  const Vector3 extent = (hi - lo).cwiseMax(Vector3::Constant(1e-300));
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed;
+  keyed.reserve(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (t % candidates_between_polls == 0 && t > 0) poll(0);
+    if (cumulative[t] == (t == 0 ? 0.0 : cumulative[t - 1])) continue;  // zero-area: never sampled
+    const auto& tri = soup.triangles[t];
+    const Vector3 centroid = (soup.vertices[tri[0]] + soup.vertices[tri[1]] + soup.vertices[tri[2]]) / 3.0;
+    keyed.emplace_back(morton((centroid - lo).cwiseQuotient(extent)), t);
+  }
+  poll(0);
+  std::sort(keyed.begin(), keyed.end());  // (code, index): a total order, the same everywhere
+  poll(0.1);
+  // Cumulative area in that order. A triangle whose area is absorbed by the rounding of the sum gets an empty
+  // interval, which upper_bound never returns; the others' intervals are [along[k - 1], along[k]).
+  std::vector<double> along(keyed.size());
+  double total = 0;
+  for (std::size_t k = 0; k < keyed.size(); ++k) {
+    const std::size_t t = keyed[k].second;
+    total += cumulative[t] - (t == 0 ? 0.0 : cumulative[t - 1]);
+    along[k] = total;
+  }
+  const double stratum = total / double(n);
+  cloud.points.resize(n);
+  cloud.normals.resize(n);
+  r.triangle_of_sample.resize(n);
+  Progress_callback part;
+  if (callback) part = [&](double f) { return callback(0.1 + 0.9 * f); };
+  const bool completed = internal::chunked_for<CGAL::Parallel_if_available_tag>(
+      n,
+      [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+          const double jitter = double(mix(seed ^ mix(i)) >> 11) * 0x1.0p-53;
+          // g in [0, total): the first k with along[k] > g has along[k - 1] <= g, a non-empty interval. Rounding
+          // can give g = total for the last stratum: the last interval, at its end (f clamped below 1).
+          const double g = std::min((double(i) + jitter) * stratum, total);
+          const std::size_t k = std::min<std::size_t>(
+              static_cast<std::size_t>(std::upper_bound(along.begin(), along.end(), g) - along.begin()),
+              along.size() - 1);
+          const double start = k == 0 ? 0.0 : along[k - 1];
+          const double f = std::clamp((g - start) / (along[k] - start), 0.0, 1.0 - 0x1.0p-53);
+          const std::size_t t = keyed[k].second;
+          const auto& tri = soup.triangles[t];
+          cloud.points[i] = point_on_curve(soup.vertices[tri[0]], soup.vertices[tri[1]], soup.vertices[tri[2]], f);
+          cloud.normals[i] = normals[t];
+          r.triangle_of_sample[i] = t;
+        }
+      },
+      part, 4096);
+  if (!completed) throw Operation_cancelled("mesh sampling cancelled");
+}
+
 }  // namespace
 
 Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_sampling_options& options,
@@ -151,17 +256,28 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
   if (!(target <= double(options.max_points))) {
     // What the run would hold at its peak: per candidate its position, triangle, weight, flag, heap slots
     // and grid entry; per sample the output point, normal and triangle.
-    const double candidates = std::max(1.0, options.oversampling) * target;
+    // The stratified method has no candidates, only the samples.
+    const bool stratified = options.method == Mesh_sampling_method::stratified;
+    const double candidates = stratified ? 0.0 : std::max(1.0, options.oversampling) * target;
     const double bytes = candidates * double(bytes_per_candidate) + target * double(bytes_per_sample);
+    char from[64] = "";
+    if (!stratified) std::snprintf(from, sizeof from, " from %.3g candidates", candidates);
     char message[400];
     std::snprintf(message, sizeof message,
-                  "max_points: spacing %g would give about %.3g samples from %.3g candidates (%.3g bytes, %.1f GB "
-                  "of working memory), more than the budget of %zu points; raise max_points (pmorph "
-                  "--max-points) or use a larger spacing",
-                  h, target, candidates, bytes, bytes / 1e9, options.max_points);
+                  "max_points: spacing %g would give about %.3g samples%s (%.3g bytes, %.1f GB of working memory), "
+                  "more than the budget of %zu points; raise max_points (pmorph --max-points) or use a larger "
+                  "spacing",
+                  h, target, from, bytes, bytes / 1e9, options.max_points);
     throw Parameter_error(message);
   }
   const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(target)));
+  if (options.method == Mesh_sampling_method::stratified) {
+    r.candidates = n;
+    Oriented_point_cloud cloud;
+    stratified_samples(soup, normals, cumulative, lo, hi, n, options.seed, options.callback, poll, cloud, r);
+    poll(1.0);
+    return cloud;
+  }
   const std::size_t m = std::max(n, static_cast<std::size_t>(std::ceil(options.oversampling * double(n))));
   r.candidates = m;
 

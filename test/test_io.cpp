@@ -689,7 +689,7 @@ TEST(MeshSampling, StratifiedCountsFollowTheAreaWithinTwo) {
 // area); where a stratum straddles two triangles consecutive in the Morton order its sample may fall in the
 // other one, so the covering radius exceeds the Poisson-disk set's ~1.05 h. Measured with 2M points, seeds 3, 4
 // and 5 (Poisson disk in brackets): 1.32-1.35 h (1.05-1.06 h) at h = 0.5 % of the diagonal, 1.26-1.45 h
-// (1.00-1.04 h) at 1 %, 1.30-1.39 h (1.05-1.11 h) at 0.133 %; 99 % of the points within 0.88-0.91 h (0.72 h).
+// (0.99-1.04 h) at 1 %, 1.30-1.39 h (1.05-1.11 h) at 0.133 %; 99 % of the points within 0.88-0.91 h (0.71-0.72 h).
 // Bound: 1.5 h.
 TEST(MeshSampling, StratifiedCoveringRadius) {
   PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");

@@ -29,7 +29,7 @@ enum class Mesh_sampling_method {
   /// surface (triangles in Morton order of their centroids, inside each triangle a continuous curve through
   /// its recursive 4-split), so every sample is uniform over its own 1/N of the area and any triangle holds
   /// its share of the N samples within less than 2. No minimum distance (samples of adjacent strata can be
-  /// close) and a covering radius of about 1.3-1.45 h, but exactly N samples, parallel, ~80x faster at
+  /// close) and a covering radius of about 1.3-1.45 h, but exactly N samples, parallel, 60-120x faster at
   /// 680k samples. For inputs that need a dense sampling without holes rather than blue noise.
   stratified
 };

@@ -478,6 +478,8 @@ class Blue_noise_2d {
     for (std::size_t f = 0; f < fixed_P_.size(); ++f)
       fixed_in_cell_[g_.cell_of_key.at(g_.key(fixed_points[f]))].push_back(std::uint32_t(f));
     P0_ = P_, C0_ = C_;
+    fit_of_slot_.assign(n, none);
+    fit_fresh_.assign(n, 0);
   }
 
   bool run(bool parallel, const Progress_callback& callback) {
@@ -502,9 +504,13 @@ class Blue_noise_2d {
         if (!ok) return false;
       }
     for (int series = 0; series < repulsion_series; ++series) {
+      // A round that moves no sample leaves the state as it found it, so the rest of the series would
+      // repeat it: skipped. (In the goal-size closing no local fit is trusted, and no sample ever moves.)
       for (int round = 0; round < repulsion_rounds; ++round) {
         const double done = double(series * repulsion_rounds + round) / (repulsion_series * repulsion_rounds);
-        if ((callback && !callback(0.85 + 0.15 * done)) || !repulse(parallel)) return false;
+        bool moved_any = false;
+        if ((callback && !callback(0.85 + 0.15 * done)) || !repulse(parallel, moved_any)) return false;
+        if (!moved_any) break;
       }
       for (int ph = 0; ph < 8; ++ph) {
         const std::vector<std::uint32_t>& blocks = phases[ph];
@@ -691,8 +697,9 @@ class Blue_noise_2d {
   // quadric above its (u, v), with the quadric's normal and the fitted centre. Where the fit leaves an RMS
   // residual above `fit_residual` (a crease or a corner in reach, or noise) the sample does not move: false.
   // The cells around k's cell hold q and its neighbours: k never drifts more than `repulsion_drift` from
-  // its own candidate.
-  bool surface_point(std::size_t k, const Vector3& p, Vector3& out_p, Vector3& out_c, Vector3& out_n) const {
+  // its own candidate. The fit depends on q and q's normal only: it is made once (local_fit) and kept until q
+  // itself moves (about 1.2 M fits per Σ at the goal size were 74 k distinct ones).
+  std::size_t nearest_candidate(std::size_t k, const Vector3& p) const {
     std::size_t q = k;
     double best = std::numeric_limits<double>::infinity();
     for (std::int32_t nc : g_.cell_neighbors[cell_of_slot_[k]]) {
@@ -702,8 +709,21 @@ class Blue_noise_2d {
         if (d2 < best) best = d2, q = j;
       }
     }
+    return q;
+  }
+
+  struct Local_fit {
+    Vector3 t1, t2;
+    Eigen::Matrix<double, 6, 1> height;  // z(u, v) coefficients
+    Eigen::Matrix3d center;              // centre offset = centerᵀ (1, u, v)
+    bool valid = false;
+  };
+
+  Local_fit local_fit(std::size_t q) const {
+    Local_fit fit;
     const Vector3& n = N_[q];
-    const Vector3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    fit.t1 = n.unitOrthogonal(), fit.t2 = n.cross(fit.t1);
+    const Vector3 &t1 = fit.t1, &t2 = fit.t2;
     using Vector6 = Eigen::Matrix<double, 6, 1>;
     Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
     Vector6 Atz = Vector6::Zero();
@@ -730,22 +750,33 @@ class Blue_noise_2d {
         ++count;
       }
     }
-    if (count < 10) return false;
-    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> fit(AtA);
-    if (fit.info() != Eigen::Success || !(fit.rcond() > 1e-9)) return false;
-    const Vector6 coef = fit.solve(Atz);
+    if (count < 10) return fit;
+    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> height(AtA);
+    if (height.info() != Eigen::Success || !(height.rcond() > 1e-9)) return fit;
+    fit.height = height.solve(Atz);
     // Σ (z - rowᵀ coef)² = zᵀz - coefᵀ Aᵀz at the least-squares optimum.
-    const double residual = std::sqrt(std::max(0.0, zz - coef.dot(Atz)) / count);
-    if (residual > fit_residual) return false;
+    const double residual = std::sqrt(std::max(0.0, zz - fit.height.dot(Atz)) / count);
+    if (residual > fit_residual) return fit;
+    const Eigen::LDLT<Eigen::Matrix3d> affine(UtU);
+    if (affine.info() != Eigen::Success || !(affine.rcond() > 1e-9)) return fit;
+    fit.center = affine.solve(UtC);
+    fit.valid = true;
+    return fit;
+  }
+
+  bool surface_point(std::size_t q, const Local_fit& fit, const Vector3& p, Vector3& out_p, Vector3& out_c,
+                     Vector3& out_n) const {
+    if (!fit.valid) return false;
+    const Vector3& n = N_[q];
+    const Vector3 &t1 = fit.t1, &t2 = fit.t2;
+    const Eigen::Matrix<double, 6, 1>& coef = fit.height;
     const Vector3 d = p - P0_[q];
     const double u = d.dot(t1), v = d.dot(t2);
     const double z = coef[0] + coef[1] * u + coef[2] * v + coef[3] * u * u + coef[4] * u * v + coef[5] * v * v;
     const double gu = coef[1] + 2 * coef[3] * u + coef[4] * v, gv = coef[2] + coef[4] * u + 2 * coef[5] * v;
     out_p = P0_[q] + u * t1 + v * t2 + z * n;
     out_n = (n - gu * t1 - gv * t2).normalized();
-    const Eigen::LDLT<Eigen::Matrix3d> affine(UtU);
-    if (affine.info() != Eigen::Success || !(affine.rcond() > 1e-9)) return false;
-    out_c = C0_[q] + (affine.solve(UtC)).transpose() * Vector3(1, u, v);
+    out_c = C0_[q] + fit.center.transpose() * Vector3(1, u, v);
     return true;
   }
 
@@ -755,11 +786,12 @@ class Blue_noise_2d {
   // computed from the positions before the round; a moved sample that ends closer than 1 (6D) to another
   // sample's new position or to Π_1D* goes back where it was, and that check repeats until no sample goes
   // back (back where they were, all samples are at least 1 apart). Each sample writes its own slot only.
-  bool repulse(bool parallel) {
+  bool repulse(bool parallel, bool& moved_any) {
     const std::vector<std::size_t> kept_slots = kept();
     const std::size_t m = kept_slots.size();
     std::vector<Vector3> new_P(m), new_C(m), new_N(m);
     std::vector<std::uint8_t> moving(m, 0);
+    std::vector<std::uint32_t> frame(m, none);  // the candidate whose fit a moving sample lands on
     const double reach2 = repulsion_reach * repulsion_reach;
     bool ok = run_loop(parallel, m, [&](std::size_t b, std::size_t e) {
       for (std::size_t a = b; a < e; ++a) {
@@ -785,7 +817,33 @@ class Blue_noise_2d {
         Vector3 target = P_[k] + (std::min(len, repulsion_step) / len) * force;
         const Vector3 drift = target - P0_[k];
         if (drift.norm() > repulsion_drift) target = P0_[k] + (repulsion_drift / drift.norm()) * drift;
-        moving[a] = surface_point(k, target, new_P[a], new_C[a], new_N[a]);
+        new_P[a] = target;
+        frame[a] = std::uint32_t(nearest_candidate(k, target));
+      }
+    }, {}, 64);
+    if (!ok) return false;
+    // The fits not made yet, in a fixed order, then made in parallel; then every sample lands.
+    std::vector<std::uint32_t> missing;
+    for (std::size_t a = 0; a < m; ++a) {
+      const std::uint32_t q = frame[a];
+      if (q == none || fit_fresh_[q]) continue;
+      if (fit_of_slot_[q] == none) {
+        fit_of_slot_[q] = std::uint32_t(fits_.size());
+        fits_.emplace_back();
+      }
+      fit_fresh_[q] = 1;
+      missing.push_back(q);
+    }
+    ok = run_loop(parallel, missing.size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) fits_[fit_of_slot_[missing[i]]] = local_fit(missing[i]);
+    }, {}, 64);
+    if (!ok) return false;
+    ok = run_loop(parallel, m, [&](std::size_t b, std::size_t e) {
+      for (std::size_t a = b; a < e; ++a) {
+        const std::uint32_t q = frame[a];
+        if (q == none) continue;
+        const Vector3 target = new_P[a];
+        moving[a] = surface_point(q, fits_[fit_of_slot_[q]], target, new_P[a], new_C[a], new_N[a]);
       }
     }, {}, 64);
     if (!ok) return false;
@@ -822,7 +880,9 @@ class Blue_noise_2d {
       if (moving[a]) {
         const std::size_t k = kept_slots[a];
         P_[k] = new_P[a], C_[k] = new_C[a], N_[k] = new_N[a];
+        moved_any = true;
         moved_[k] = 1;
+        fit_fresh_[k] = 0;  // its fit's frame is its normal
       }
     return true;
   }
@@ -845,6 +905,10 @@ class Blue_noise_2d {
   std::vector<std::uint64_t> key_;
   std::vector<std::uint8_t> status_;
   std::vector<std::uint8_t> moved_;   // per slot: moved off its candidate by the continuous relaxation
+  static constexpr std::uint32_t none = ~std::uint32_t(0);
+  std::vector<std::uint32_t> fit_of_slot_;  // per slot: its Local_fit in fits_, none before the first use
+  std::vector<Local_fit> fits_;
+  std::vector<std::uint8_t> fit_fresh_;
   std::vector<std::uint32_t> local_;  // per slot, its index in its block's elimination (blocks are disjoint)
   std::vector<std::uint32_t> cell_of_slot_;
   std::vector<std::vector<std::uint32_t>> fixed_in_cell_;

@@ -267,7 +267,10 @@ void compare(const Fandisk& fandisk, const Point_set& input, const Vdb_mesh& mes
       std::printf("\n");
     }
     if (op == Operation::dilation) print_breakdown(report, p.runs.back(), pout);
-    else print_sequence_breakdown(sequence);
+    else {
+      print_sequence_breakdown(sequence);
+      std::printf("  output hash %016llx\n", static_cast<unsigned long long>(output_hash(pout)));
+    }
     std::fflush(stdout);
     rows.push_back(p);
     rows.push_back(v);

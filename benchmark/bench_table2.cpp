@@ -10,6 +10,8 @@
 // d-cover 0.002, 669 at 0.02, interpolated on the log-log scale between them: 5,322 at 0.004, 1,634 at 0.01).
 // --literal adds the paper's procedure taken literally: the superset stored in memory, then each candidate
 // tested by k-d tree queries, then decimated (skipped when the stored superset would exceed G GB, default 5).
+// Each method's peak memory, the point-based sums' CPU ns per candidate and pmorph's us per output point are
+// printed, and after each element's table a cost model (print_cost_model) with the paper's own ratios.
 // Accuracy (ball only: the exact offset of the mesh is known): |signed distance to the mesh - s| / diagonal,
 // and coverage of the exact offset surface. OpenVDB (row (c)) is in bench_openvdb table2, CGAL's exact sum
 // (row (b)) in bench_minkowski_nef.
@@ -97,7 +99,7 @@ double peak_memory_gb(F&& f) {
   reset_peak_memory();
   const double before = status_gb("VmRSS:");
   f();
-  return status_gb("VmHWM:") - before;
+  return std::max(0.0, status_gb("VmHWM:") - before);
 }
 
 enum class Element { sphere, cube };

@@ -183,6 +183,20 @@ TEST_F(Cli, SampleStratifiedGivesExactlyTheCountDeterministically) {
   EXPECT_EQ(run("sample '" + off + "' -o '" + file("x.ply") + "' --sampling random").status, 2);
 }
 
+TEST_F(Cli, MeshInputsCanBeSampledStratified) {
+  PMORPH_REQUIRE_CGAL_DATA(mesh, "meshes/fandisk.off");
+  Cli_run r = run("info '" + mesh + "' --json --sample-spacing 1% --sample-method stratified");
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["input"]["mesh"]["sample_method"], "stratified");
+  const double area = j["input"]["mesh"]["surface_area"], h = j["input"]["mesh"]["sample_spacing"];
+  EXPECT_EQ(double(j["input"]["points"]), std::round(2 * area / (std::sqrt(3.0) * h * h)));
+  r = run("info '" + mesh + "' --json --sample-spacing 1%");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["input"]["mesh"]["sample_method"], "poisson");
+  EXPECT_EQ(run("info '" + mesh + "' --sample-method grid").status, 2);
+}
+
 TEST_F(Cli, MeshInputsAreSampledWhenReadAsClouds) {
   PMORPH_REQUIRE_CGAL_DATA(mesh, "meshes/fandisk.off");
   Cli_run r = run("info '" + mesh + "' --json --sample-spacing 1%");

@@ -759,6 +759,21 @@ TEST(MeshSampling, StratifiedProgressAndCancellation) {
   }
 }
 
+TEST(MeshSampling, ReadPointCloudSamplesMeshesByTheChosenMethod) {
+  Temp_dir dir;
+  const std::string off = dir.write("t.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  pmorph::Read_options read;
+  read.sample_spacing = 0.02;
+  read.seed = 5;
+  read.sample_method = pmorph::Mesh_sampling_method::stratified;
+  const Oriented_point_cloud cloud = pmorph::read_point_cloud(off, read);
+  pmorph::Mesh_sampling_options options = stratified_options(0, 5);
+  options.spacing = 0.02;
+  expect_identical(cloud, pmorph::sample_triangle_soup(pmorph::read_triangle_soup(off), options));
+  const double area = 1.5 + std::sqrt(3.0) / 2;
+  EXPECT_EQ(double(cloud.size()), std::round(2 * area / (std::sqrt(3.0) * 0.02 * 0.02)));
+}
+
 TEST(MeshSampling, StratifiedBadParameters) {
   pmorph::Triangle_soup soup;
   soup.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};

@@ -8,6 +8,11 @@ void add_input_options(CLI::App& sub, Input_options& options) {
   sub.add_option("--sample-spacing", options.sample_spacing,
                  "Mesh inputs (.off .obj .stl): spacing of the surface samples, absolute or % of the "
                  "bounding-box diagonal (default 0.5%)");
+  sub.add_option("--sample-method", options.sample_method,
+                 "Mesh inputs: poisson (Poisson disk by sample elimination) or stratified (one jittered sample per "
+                 "equal-area stratum: as many samples, much faster and parallel, larger gaps; doc/io.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"poisson", "stratified"}));
   sub.add_flag("--require-normals", options.require_normals,
                "Fail when the input has no normals instead of estimating them");
 }
@@ -31,6 +36,8 @@ Oriented_point_cloud load_points(Context& ctx, const std::string& path, const In
     else
       read.sample_spacing = spacing.value;
   }
+  read.sample_method = options.sample_method == "stratified" ? Mesh_sampling_method::stratified
+                                                              : Mesh_sampling_method::sample_elimination;
   read.require_normals = options.require_normals;
   read.estimate_normals = options.estimate_normals;
   read.max_points = options.max_points;
@@ -63,7 +70,8 @@ Oriented_point_cloud load_points(Context& ctx, const std::string& path, const In
     j["mesh"] = {{"vertices", report.mesh_vertices},
                  {"triangles", report.mesh_triangles},
                  {"surface_area", report.surface_area},
-                 {"sample_spacing", report.sample_spacing}};
+                 {"sample_spacing", report.sample_spacing},
+                 {"sample_method", options.sample_method}};
   j["seconds"] = seconds;
   return cloud;
 }

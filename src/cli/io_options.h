@@ -1,5 +1,5 @@
 // Reading and writing point clouds from CLI commands: one set of input options (--sample-spacing,
-// --require-normals) and one of output options (--ascii), the same warnings and the same JSON report
+// --sample-method, --require-normals) and one of output options (--ascii), the same warnings and the same JSON report
 // for every command.
 #ifndef PMORPH_CLI_IO_OPTIONS_H
 #define PMORPH_CLI_IO_OPTIONS_H
@@ -16,6 +16,7 @@ namespace pmorph::cli {
 /// Options of the commands that read point clouds (declare them once per command with add_input_options).
 struct Input_options {
   std::string sample_spacing;  ///< "--sample-spacing": absolute or "x%" of the mesh's diagonal; empty: 0.5%
+  std::string sample_method = "poisson";  ///< "--sample-method": poisson or stratified
   bool require_normals = false;
   /// Not a flag: a command that does not need normals (info) sets it to false to skip the estimation.
   bool estimate_normals = true;

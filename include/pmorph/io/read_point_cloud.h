@@ -5,6 +5,7 @@
 #include <pmorph/error.h>
 #include <pmorph/internal/parallel.h>
 #include <pmorph/point_cloud.h>
+#include <pmorph/sampling/mesh_sampling_method.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +20,8 @@ struct Read_options {
   /// `sample_spacing_fraction` times the mesh's bounding-box diagonal.
   double sample_spacing = 0;
   double sample_spacing_fraction = 0.005;
+  /// How meshes are sampled (Mesh_sampling_options::method): Poisson disk by default, or stratified.
+  Mesh_sampling_method sample_method = Mesh_sampling_method::sample_elimination;
   /// Missing normals are an Input_error instead of being estimated.
   bool require_normals = false;
   /// When normals are missing (and not required): estimate them with a jet fit on this many neighbours
@@ -58,7 +61,8 @@ struct Read_report {
 /// - `.xyz`, `.pwn`: one point a line, `x y z` or `x y z nx ny nz` (the same on every line); empty lines and
 ///   lines starting with `#` are skipped.
 /// - `.off`, `.obj`, `.stl` (ASCII or binary): the surface is sampled with sample_triangle_soup()
-///   (area-uniform, exact face normals, Poisson-disk thinning) at `options.sample_spacing`.
+///   (area-uniform, exact face normals, Poisson-disk thinning or `options.sample_method`) at
+///   `options.sample_spacing`.
 ///
 /// Normals read from a file are normalised. Throws Input_error, naming the file and the line (text formats) or
 /// element (binary), for a missing or unreadable file, an unknown extension, an empty cloud, a malformed or

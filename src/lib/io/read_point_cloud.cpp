@@ -39,6 +39,7 @@ Oriented_point_cloud read_point_cloud(const std::string& path, const Read_option
     Mesh_sampling_options sampling;
     sampling.spacing = options.sample_spacing;
     sampling.spacing_fraction = options.sample_spacing_fraction;
+    sampling.method = options.sample_method;
     sampling.seed = options.seed;
     sampling.max_points = options.max_points;
     sampling.callback = part(0.2, 1.0);

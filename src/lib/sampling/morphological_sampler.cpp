@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -489,7 +490,8 @@ class Blue_noise_2d {
     // Progress: these discrete passes up to 0.85, the continuous relaxation after them.
     const Progress_callback discrete = stage(callback, 0.0, 0.85);
     constexpr int passes = 2 + 2 * relax_rounds;
-    for (int pass = 0; pass < passes; ++pass)
+    for (int pass = 0; pass < passes; ++pass) {
+      std::atomic<bool> relaxed{false};
       for (int ph = 0; ph < 8; ++ph) {
         const double begin = pass == 0 ? 0.8 * ph / 8 : 0.8 + 0.2 * (pass - 1 + double(ph) / 8) / (passes - 1);
         const double end = begin + (pass == 0 ? 0.8 : 0.2 / (passes - 1)) / 8;
@@ -498,12 +500,17 @@ class Blue_noise_2d {
           for (std::size_t k = b; k < e; ++k) {
             if (pass == 0) eliminate(blocks[k]);
             else if (pass % 2 == 1) fill(blocks[k]);
-            else relax(blocks[k]);
+            else if (relax(blocks[k])) relaxed.store(true, std::memory_order_relaxed);
           }
         }, stage(discrete, begin, end), 1);
         if (!ok) return false;
       }
+      // A relaxation pass that moves no sample leaves the state of the fill before it, where another fill
+      // admits nothing and another relaxation moves nothing: the remaining passes would repeat it.
+      if (pass >= 2 && pass % 2 == 0 && !relaxed) break;
+    }
     for (int series = 0; series < repulsion_series; ++series) {
+      bool series_moved = false;
       // A round that moves no sample leaves the state as it found it, so the rest of the series would
       // repeat it: skipped. (In the goal-size closing no local fit is trusted, and no sample ever moves.)
       for (int round = 0; round < repulsion_rounds; ++round) {
@@ -511,7 +518,10 @@ class Blue_noise_2d {
         bool moved_any = false;
         if ((callback && !callback(0.85 + 0.15 * done)) || !repulse(parallel, moved_any)) return false;
         if (!moved_any) break;
+        series_moved = true;
       }
+      // Nothing moved since the last fill: this fill and every later series would repeat it.
+      if (!series_moved) break;
       for (int ph = 0; ph < 8; ++ph) {
         const std::vector<std::uint32_t>& blocks = phases[ph];
         if (!run_loop(parallel, blocks.size(), [&](std::size_t b, std::size_t e) {
@@ -662,8 +672,9 @@ class Blue_noise_2d {
   // change) that lies farthest from all other kept and fixed samples, if that is farther than where it is.
   // A maximal Poisson-disk set has holes up to its radius wide next to pairs at the radius itself; moving
   // samples into them evens the spacing (every move keeps the set's minimum distance >= 1), and the fill
-  // pass after it re-admits candidates in the holes the moves leave.
-  void relax(std::uint32_t block) {
+  // pass after it re-admits candidates in the holes the moves leave. Returns whether a sample moved.
+  bool relax(std::uint32_t block) {
+    bool moved = false;
     for (std::uint32_t c : g_.block_cells[block]) {
       const std::vector<std::uint32_t> members = kept_in_cell_[c];  // copy: moves edit the lists
       for (std::uint32_t k : members) {
@@ -684,8 +695,10 @@ class Blue_noise_2d {
         std::vector<std::uint32_t>& from = kept_in_cell_[c];
         from.erase(std::find(from.begin(), from.end(), k));
         kept_in_cell_[cell_of_slot_[target]].push_back(std::uint32_t(target));
+        moved = true;
       }
     }
+    return moved;
   }
 
   // The point of the surface for a moved position p of slot k. The candidate q nearest to (p, C_k) in 6D (so

@@ -478,6 +478,17 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
   // narrower face does) lowers the tolerance below the normal's largest component along the face.
   double tolerance = internal::Has_support_faces<E>::value ? internal::support_face_tolerance : -1;
   const int budget = tolerance > 0 ? 24 : 12;
+  // Other elements stop stepping (as when lambda runs out) once the steps are no longer worth a PSS
+  // projection each (they were 99 per cube projection on fandisk, benchmark/README.md, Table 2): after an
+  // accepted step that gained less than a tenth of the tolerance (the gains then shrink geometrically, about
+  // 8x a step: up to 13 more steps of the same length took nothing), or when a halved step rose by more than
+  // 0.45 of the rise of the step twice as long (on B(c + lambda d) = a lambda + b lambda^2 the ratio is above
+  // 1/4 only uphill, a > 0, and 1/2 where B is linear along d, a vertex's support point jumping away; equal
+  // rises of 0, a face lying on a plane: nothing to gain). The ball keeps its steps (its output is tuned).
+  constexpr bool stop_stalled_steps = !E::is_euclidean_ball;
+  const double negligible_gain = 0.1 * tol_;
+  bool stalled = false;
+  double last_rise = -1;  // the rise of B at the last trial when it was rejected, else -1
   for (int it = 0; it < budget; ++it) {
     Vector3 directions[2];
     Vector3 nf = n;
@@ -487,8 +498,10 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
     Vector3 target = x - ((x - c).dot(nf) / h) * element_.support_point_at(c, nf);
     for (int i = 0; i < k; ++i) target -= (target - c).dot(directions[i]) * directions[i];
     const Vector3 trial = c + lambda * (target - c);
-    if (!(lambda > min_lambda) || (trial - c).squaredNorm() < step_tolerance * step_tolerance) {
+    if (!(lambda > min_lambda) || stalled || (trial - c).squaredNorm() < step_tolerance * step_tolerance) {
       if (k == 0) break;
+      stalled = false;
+      last_rise = -1;
       const Vector3 tilt = n;
       const Free_step r = free_step(x, directions, k, c, n, value);
       if (r == Free_step::converged) break;
@@ -504,9 +517,16 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
     if (sp.status != Projection_status::converged) break;
     const double v = element_.value_at(sp.point, x);
     if (v < value && v >= floor) {
+      if constexpr (stop_stalled_steps) stalled = value - v < negligible_gain;
       value = v, c = sp.point, n = sign_ * sp.normal;
       lambda = std::min(1.0, 2 * lambda);
+      last_rise = -1;
     } else {
+      if constexpr (stop_stalled_steps) {
+        const double rise = v - value;
+        stalled = last_rise >= 0 && rise >= 0.45 * last_rise;
+        last_rise = rise;
+      }
       lambda /= 2;
     }
   }

@@ -134,8 +134,9 @@ class Morphological_projector {
   bool behind_nearest_sample(const Vector3& x) const;
   bool behind_rim_sample(const Vector3& x, std::size_t i) const;  // x behind sample i's tangent plane: at a rim?
   void to_original_indices(Morphological_projection& r) const;
-  void refine_center(const Vector3& x, Morphological_mode& mode, bool on_surface) const;
-  enum class Free_step { converged, moved, failed };
+  // face_tolerance: support_face()'s tolerance, kept per mode across rounds (see refine_center).
+  void refine_center(const Vector3& x, Morphological_mode& mode, bool on_surface, double& face_tolerance) const;
+  enum class Free_step { converged, moved, failed, not_convex };
   int support_face(const Vector3& c, const Vector3& n, double tolerance, Vector3* directions,
                    Vector3& face_normal) const;
   Free_step free_step(const Vector3& x, const Vector3* directions, int k, Vector3& c, Vector3& n, double& value) const;

@@ -437,7 +437,8 @@ double Morphological_projector<E>::coarse_minimum(const Vector3& x, Vector3* arg
 // opening grew 0.016 = half the spacing there) and is not taken. Other elements reach their minimiser
 // from centres that can lie far from the mode's samples (a face sliding over a patch): no floor.
 template <typename E>
-void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_mode& m, bool on_surface) const {
+void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_mode& m, bool on_surface,
+                                               double& face_tolerance) const {
   double value = element_.value_at(m.center, x);
   Vector3 c = m.center, n = m.normal;
   const double floor = E::is_euclidean_ball
@@ -475,9 +476,14 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
   // the tangent-plane step (whose support point jumps to a vertex with the sign of the normal's tiny
   // component along the edge) then leaves the centre where it is along the face and moves it only across,
   // and free_step() places it along the face. A failed free step (the face does not touch: a vertex or a
-  // narrower face does) lowers the tolerance below the normal's largest component along the face.
-  double tolerance = internal::Has_support_faces<E>::value ? internal::support_face_tolerance : -1;
-  const int budget = tolerance > 0 ? 24 : 12;
+  // narrower face does) lowers the tolerance below the normal's largest component along the face. When it
+  // failed because the surface is flat or concave along the face, which x does not enter, the caller keeps
+  // that tolerance for the mode's next rounds: the same face would be tried and fail again there (most of
+  // fandisk's free steps failed, on its planes, at one or two PSS probes each, and the tangent-plane steps
+  // along the face before them). A free step that failed only by not lowering B_c(x) is tried again.
+  double tolerance = internal::Has_support_faces<E>::value ? face_tolerance : -1;
+  double kept_tolerance = tolerance;
+  const int budget = internal::Has_support_faces<E>::value ? 24 : 12;
   // Other elements stop stepping (as when lambda runs out) once the steps are no longer worth a PSS
   // projection each (they were 99 per cube projection on fandisk, benchmark/README.md, Table 2): after an
   // accepted step that gained less than a tenth of the tolerance (the gains then shrink geometrically, about
@@ -505,10 +511,11 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
       const Vector3 tilt = n;
       const Free_step r = free_step(x, directions, k, c, n, value);
       if (r == Free_step::converged) break;
-      if (r == Free_step::failed) {
+      if (r == Free_step::failed || r == Free_step::not_convex) {
         double largest = 0;
         for (int i = 0; i < k; ++i) largest = std::max(largest, std::abs(tilt.dot(directions[i])) / tilt.norm());
         tolerance = largest > 0 ? 0.99 * largest : -1;
+        if (r == Free_step::not_convex) kept_tolerance = tolerance;
       }
       lambda = 1;
       continue;
@@ -533,6 +540,7 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
   m.center = c;
   m.normal = n;
   m.value = value;
+  face_tolerance = kept_tolerance;
 }
 
 // The face of the element (vertex, edge or face, up to `tolerance` on the components of n; none when it is
@@ -562,7 +570,7 @@ int Morphological_projector<E>::support_face(const Vector3& c, const Vector3& n,
 // (B changes at second order along them, like a ball's). Newton's method on those components, their
 // derivatives along the surface from one probe per direction (the surface's curvature); the step is taken
 // when it lowers B_c(x), halved up to three times. A surface flat or concave along the face has no
-// minimiser there (the element then touches with a vertex): failed, as is a step that does not lower B.
+// minimiser there (the element then touches with a vertex): not_convex; a step that does not lower B: failed.
 template <typename E>
 typename Morphological_projector<E>::Free_step Morphological_projector<E>::free_step(const Vector3& x,
                                                                                      const Vector3* d, int k,
@@ -591,7 +599,7 @@ typename Morphological_projector<E>::Free_step Morphological_projector<E>::free_
   const Eigen::Matrix2d symmetric = 0.5 * (jacobian + jacobian.transpose());
   const double min_curvature = 1e-3 / element_.scale();
   if (!(symmetric(0, 0) > min_curvature) || !(symmetric.determinant() > min_curvature * min_curvature))
-    return Free_step::failed;
+    return Free_step::not_convex;
   Eigen::Vector2d step = jacobian.partialPivLu().solve(-residual);
   const double length = step.norm();
   if (!(length >= 1e-2 * spacing_)) return length < 1e-2 * spacing_ ? Free_step::converged : Free_step::failed;
@@ -749,10 +757,25 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
   // order for elements touching the surface with a vertex or an edge.
   const double sample_margin = E::is_euclidean_ball ? 2 * spacing_ * spacing_ / element_.scale()
                                                     : element_.max_gradient_norm() * spacing_;
+  // The last unrepresented region whose refined element did not contain x: its sample, x then and the value
+  // reached. Elements other than the ball do not refine that region again (9 PSS projections, found again
+  // in most rounds) while it still cannot contain x: B_c(x) moves by at most L |dx| with x (L the bound of
+  // |grad B|), so its refinement cannot reach below that value minus L |x - x_then|. The ball keeps its
+  // rounds (its output is tuned).
+  constexpr bool skip_rejected_regions = !E::is_euclidean_ball;
+  const double lipschitz = element_.max_gradient_norm();
+  struct Rejected_region {
+    std::size_t sample = 0;
+    Vector3 x = Vector3::Zero();
+    double value = 0;
+    bool known = false;
+  } rejected;
+  std::array<double, Morphological_projection::max_modes> face_tolerances;
+  face_tolerances.fill(internal::support_face_tolerance);
   bool clean = false;
   for (int round = 0; round < 6 && !clean; ++round) {
     if (snap)
-      for (int j = 0; j < f.n; ++j) refine_center(x, f.modes[j], round > 0);
+      for (int j = 0; j < f.n; ++j) refine_center(x, f.modes[j], round > 0, face_tolerances[std::size_t(j)]);
     const Vector3 before = x;
     double vb = std::numeric_limits<double>::infinity();
     for (int it = 0; it < 16; ++it) {
@@ -791,20 +814,26 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
     }
     std::size_t arg = 0;
     Morphological_mode extra;
+    double extra_face_tolerance = internal::support_face_tolerance;
     bool add = false;
-    if (unrepresented_minimum(x, f, sample_margin, arg) < sample_margin) {
+    if (unrepresented_minimum(x, f, sample_margin, arg) < sample_margin &&
+        !(skip_rejected_regions && snap && rejected.known &&
+          (points_[arg] - points_[rejected.sample]).squaredNorm() < sigma_ * sigma_ &&
+          rejected.value - lipschitz * (x - rejected.x).norm() >= -inside_tolerance)) {
       extra.center = points_[arg];
       extra.normal = normals_[arg];
       extra.best_sample = arg;
       extra.value = element_.value_at(extra.center, x);
-      if (snap) refine_center(x, extra, false);
+      if (snap) refine_center(x, extra, false, extra_face_tolerance);
       add = extra.value < -inside_tolerance;
+      if (!add) rejected = {arg, x, extra.value, true};
     }
     if (!add) {
       clean = (x - before).norm() < tol_ + 1e-3 * spacing_ && std::abs(vb) < inside_tolerance;
       continue;
     }
     if (f.n < Morphological_projection::max_modes) {
+      face_tolerances[std::size_t(f.n)] = extra_face_tolerance;
       f.modes[f.n++] = extra;
     } else {
       // Replace the mode farthest from x under the element distance.
@@ -812,6 +841,7 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
       for (int j = 1; j < f.n; ++j)
         if (element_.value_at(f.modes[j].center, x) > element_.value_at(f.modes[worst].center, x)) worst = j;
       f.modes[worst] = extra;
+      face_tolerances[std::size_t(worst)] = extra_face_tolerance;
     }
   }
   r.point = x;

@@ -486,8 +486,10 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
   const int budget = internal::Has_support_faces<E>::value ? 24 : 12;
   // Other elements stop stepping (as when lambda runs out) once the steps are no longer worth a PSS
   // projection each (they were 99 per cube projection on fandisk, benchmark/README.md, Table 2): after an
-  // accepted step that gained less than a tenth of the tolerance (the gains then shrink geometrically, about
-  // 8x a step: up to 13 more steps of the same length took nothing), or when a halved step rose by more than
+  // accepted step that gained less than a tenth of the tolerance and less than half the step before (the
+  // gains then shrink geometrically, about 8x a step: up to 13 more steps of the same length took nothing;
+  // without the second test a tiny first gain also stopped steps that would gain more, and the octahedron
+  // of test_morphology_minkowski lost accuracy, 4.58e-3 -> 6.17e-3), or when a halved step rose by more than
   // 0.45 of the rise of the step twice as long (on B(c + lambda d) = a lambda + b lambda^2 the ratio is above
   // 1/4 only uphill, a > 0, and 1/2 where B is linear along d, a vertex's support point jumping away; equal
   // rises of 0, a face lying on a plane: nothing to gain). The ball keeps its steps (its output is tuned).
@@ -495,6 +497,7 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
   const double negligible_gain = 0.1 * tol_;
   bool stalled = false;
   double last_rise = -1;  // the rise of B at the last trial when it was rejected, else -1
+  double last_gain = 0;   // the gain of the last accepted step
   for (int it = 0; it < budget; ++it) {
     Vector3 directions[2];
     Vector3 nf = n;
@@ -524,7 +527,11 @@ void Morphological_projector<E>::refine_center(const Vector3& x, Morphological_m
     if (sp.status != Projection_status::converged) break;
     const double v = element_.value_at(sp.point, x);
     if (v < value && v >= floor) {
-      if constexpr (stop_stalled_steps) stalled = value - v < negligible_gain;
+      if constexpr (stop_stalled_steps) {
+        const double gain = value - v;
+        stalled = gain < negligible_gain && gain < 0.5 * last_gain;
+        last_gain = gain;
+      }
       value = v, c = sp.point, n = sign_ * sp.normal;
       lambda = std::min(1.0, 2 * lambda);
       last_rise = -1;

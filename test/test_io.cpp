@@ -311,9 +311,9 @@ TEST(MeshSampling, ReadsTheWholeMesh) {
   EXPECT_NEAR(c.report.surface_area, CGAL::Polygon_mesh_processing::area(c.mesh), 1e-12 * c.report.surface_area);
 }
 
-TEST(MeshSampling, EverySampleLiesOnTheMeshWithItsFaceNormal) {
-  PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
-  const auto& c = fandisk_sampling();
+// Every sample lies on the triangle the report names for it (exact distance, CGAL AABB tree and the triangle
+// itself) and carries that face's normal.
+void expect_samples_on_their_faces_with_their_normals(const Sampling_case& c) {
   using Primitive = CGAL::AABB_face_graph_triangle_primitive<pmorph::Triangle_mesh>;
   CGAL::AABB_tree<CGAL::AABB_traits<CGAL::Epick, Primitive>> tree(faces(c.mesh).first, faces(c.mesh).second, c.mesh);
   std::vector<pmorph::Triangle_mesh::Face_index> face_list(faces(c.mesh).begin(), faces(c.mesh).end());
@@ -325,15 +325,18 @@ TEST(MeshSampling, EverySampleLiesOnTheMeshWithItsFaceNormal) {
     worst = std::max(worst, std::sqrt(tree.squared_distance(q)));
     const auto f = face_list[c.report.triangle_of_sample[i]];
     const auto n = CGAL::Polygon_mesh_processing::compute_face_normal(f, c.mesh);
-    const Vector3 expected(n.x(), n.y(), n.z());
-    ASSERT_GT(c.samples.normals[i].dot(expected), 1 - 1e-12) << "sample " << i;
-    // And the sample lies on that very face.
+    ASSERT_GT(c.samples.normals[i].dot(Vector3(n.x(), n.y(), n.z())), 1 - 1e-12) << "sample " << i;
     const auto h = halfedge(f, c.mesh);
     CGAL::Epick::Triangle_3 t(c.mesh.point(source(h, c.mesh)), c.mesh.point(target(h, c.mesh)),
                               c.mesh.point(target(next(h, c.mesh), c.mesh)));
     ASSERT_LT(std::sqrt(CGAL::squared_distance(q, t)), 1e-12) << "sample " << i;
   }
   EXPECT_LT(worst, 1e-12);
+}
+
+TEST(MeshSampling, EverySampleLiesOnTheMeshWithItsFaceNormal) {
+  PMORPH_REQUIRE_CGAL_DATA(path, "meshes/fandisk.off");
+  expect_samples_on_their_faces_with_their_normals(fandisk_sampling());
 }
 
 TEST(MeshSampling, PoissonDiskSpacingCountAndCoverage) {
@@ -601,23 +604,7 @@ TEST(MeshSampling, StratifiedGivesExactlyNSamplesOnTheirFacesWithTheirNormals) {
   EXPECT_EQ(double(c.samples.size()), std::round(expected));
   EXPECT_EQ(c.report.candidates, c.samples.size());
   ASSERT_EQ(c.report.triangle_of_sample.size(), c.samples.size());
-  using Primitive = CGAL::AABB_face_graph_triangle_primitive<pmorph::Triangle_mesh>;
-  CGAL::AABB_tree<CGAL::AABB_traits<CGAL::Epick, Primitive>> tree(faces(c.mesh).first, faces(c.mesh).second, c.mesh);
-  std::vector<pmorph::Triangle_mesh::Face_index> face_list(faces(c.mesh).begin(), faces(c.mesh).end());
-  double worst = 0;
-  for (std::size_t i = 0; i < c.samples.size(); ++i) {
-    const Vector3& p = c.samples.points[i];
-    const CGAL::Epick::Point_3 q(p.x(), p.y(), p.z());
-    worst = std::max(worst, std::sqrt(tree.squared_distance(q)));
-    const auto f = face_list[c.report.triangle_of_sample[i]];
-    const auto n = CGAL::Polygon_mesh_processing::compute_face_normal(f, c.mesh);
-    ASSERT_GT(c.samples.normals[i].dot(Vector3(n.x(), n.y(), n.z())), 1 - 1e-12) << "sample " << i;
-    const auto hf = halfedge(f, c.mesh);
-    CGAL::Epick::Triangle_3 t(c.mesh.point(source(hf, c.mesh)), c.mesh.point(target(hf, c.mesh)),
-                              c.mesh.point(target(next(hf, c.mesh), c.mesh)));
-    ASSERT_LT(std::sqrt(CGAL::squared_distance(q, t)), 1e-12) << "sample " << i;
-  }
-  EXPECT_LT(worst, 1e-12);
+  expect_samples_on_their_faces_with_their_normals(c);
 }
 
 // The stratification's own bound: the surface is one line of N strata of equal area (triangles one after the

@@ -286,18 +286,23 @@ struct Sampling_case {
   double spacing = 0;
 };
 
+// fandisk sampled with these options; empty when CGAL's data set is absent (the tests then skip).
+Sampling_case sample_fandisk(const pmorph::Mesh_sampling_options& options) {
+  Sampling_case s;
+  const std::string path = pmorph_test::cgal_data("meshes/fandisk.off");
+  if (path.empty()) return s;
+  s.mesh = pmorph::read_triangle_mesh(path);
+  s.samples = pmorph::sample_triangle_mesh(s.mesh, options, &s.report);
+  s.spacing = s.report.spacing;
+  return s;
+}
+
 const Sampling_case& fandisk_sampling() {
-  static Sampling_case c = [] {
-    Sampling_case s;
-    const std::string path = pmorph_test::cgal_data("meshes/fandisk.off");
-    if (path.empty()) return s;
-    s.mesh = pmorph::read_triangle_mesh(path);
+  static const Sampling_case c = [] {
     pmorph::Mesh_sampling_options options;
     options.spacing_fraction = 0.01;
     options.seed = 3;
-    s.samples = pmorph::sample_triangle_mesh(s.mesh, options, &s.report);
-    s.spacing = s.report.spacing;
-    return s;
+    return sample_fandisk(options);
   }();
   return c;
 }
@@ -583,15 +588,7 @@ pmorph::Mesh_sampling_options stratified_options(double spacing_fraction, std::u
 }
 
 const Sampling_case& fandisk_stratified() {
-  static Sampling_case c = [] {
-    Sampling_case s;
-    const std::string path = pmorph_test::cgal_data("meshes/fandisk.off");
-    if (path.empty()) return s;
-    s.mesh = pmorph::read_triangle_mesh(path);
-    s.samples = pmorph::sample_triangle_mesh(s.mesh, stratified_options(0.005, 3), &s.report);
-    s.spacing = s.report.spacing;
-    return s;
-  }();
+  static const Sampling_case c = sample_fandisk(stratified_options(0.005, 3));
   return c;
 }
 

@@ -415,12 +415,17 @@ TEST(MeshSampling, PoissonDiskSpacingCountAndCoverage) {
   RecordProperty("max_gap_over_h", std::to_string(max_gap / h));
 }
 
-TEST(MeshSampling, DeterministicForASeedWhateverTheThreads) {
-  // A procedural closed mesh (a unit cube split in 12 triangles): no data file needed.
+// A procedural closed mesh, the unit cube split in 12 triangles: these tests need no data file.
+pmorph::Triangle_soup unit_cube_soup() {
   pmorph::Triangle_soup cube;
   for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
   cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                     {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return cube;
+}
+
+TEST(MeshSampling, DeterministicForASeedWhateverTheThreads) {
+  const pmorph::Triangle_soup cube = unit_cube_soup();
   pmorph::Mesh_sampling_options options;
   options.spacing = 0.05;
   options.seed = 42;
@@ -687,10 +692,7 @@ TEST(MeshSampling, StratifiedCoveringRadius) {
 }
 
 TEST(MeshSampling, StratifiedDeterministicForASeedWhateverTheThreads) {
-  pmorph::Triangle_soup cube;
-  for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
-  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  const pmorph::Triangle_soup cube = unit_cube_soup();
   pmorph::Mesh_sampling_options options = stratified_options(0, 42);
   options.spacing = 0.01;  // ~69k samples: 17 chunks of the parallel loop
   Oriented_point_cloud one, two, other_seed;
@@ -713,10 +715,7 @@ TEST(MeshSampling, StratifiedDeterministicForASeedWhateverTheThreads) {
 }
 
 TEST(MeshSampling, StratifiedProgressAndCancellation) {
-  pmorph::Triangle_soup cube;
-  for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
-  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  const pmorph::Triangle_soup cube = unit_cube_soup();
   pmorph::Mesh_sampling_options options = stratified_options(0, 1);
   options.spacing = 0.004;  // ~430k samples
   std::vector<double> reports;

@@ -781,6 +781,71 @@ TEST(MeshSampling, StratifiedBadParameters) {
   EXPECT_THROW(pmorph::sample_triangle_soup(soup, options), Input_error);
 }
 
+// The unit cube's 12 edges are sharp (90 degrees), its 6 face diagonals flat: with sharp_edge_angle each edge
+// gets ceil(1 / h) - 1 samples at most h apart, each corner one; the samples lie on their edge (two
+// coordinates in {0, 1}, three at a corner) with the mean of the faces' outward normals there, and the surface
+// samples before them are those drawn without the option.
+TEST(MeshSampling, SharpEdgesAreSampledWithTheirMeanNormal) {
+  const pmorph::Triangle_soup cube = unit_cube_soup();
+  for (const auto method : {pmorph::Mesh_sampling_method::sample_elimination, pmorph::Mesh_sampling_method::stratified}) {
+    SCOPED_TRACE(method == pmorph::Mesh_sampling_method::stratified ? "stratified" : "sample elimination");
+    pmorph::Mesh_sampling_options options;
+    options.spacing = 0.3;  // 4 pieces per edge: 3 samples inside each
+    options.method = method;
+    options.seed = 7;
+    const Oriented_point_cloud surface = pmorph::sample_triangle_soup(cube, options);
+    options.sharp_edge_angle = 30;
+    pmorph::Mesh_sampling_report report;
+    const Oriented_point_cloud all = pmorph::sample_triangle_soup(cube, options, &report);
+    ASSERT_EQ(report.sharp_edge_samples, 12u * 3u + 8u);
+    ASSERT_EQ(all.size(), surface.size() + report.sharp_edge_samples);
+    ASSERT_EQ(report.triangle_of_sample.size(), all.size());
+    for (std::size_t i = 0; i < surface.size(); ++i) {
+      ASSERT_EQ(all.points[i], surface.points[i]) << i;
+      ASSERT_EQ(all.normals[i], surface.normals[i]) << i;
+    }
+    std::map<std::array<int, 3>, std::vector<double>> along_edge;  // per edge (free axis: -1), free coordinates
+    std::size_t corners = 0;
+    for (std::size_t i = surface.size(); i < all.size(); ++i) {
+      const Vector3& p = all.points[i];
+      Vector3 expected = Vector3::Zero();
+      std::array<int, 3> edge{};
+      int free_axis = -1, fixed = 0;
+      for (int k = 0; k < 3; ++k) {
+        if (p[k] == 0 || p[k] == 1) {
+          expected[k] = p[k] == 1 ? 1 : -1;
+          edge[std::size_t(k)] = int(p[k]);
+          ++fixed;
+        } else {
+          edge[std::size_t(k)] = -1;
+          free_axis = k;
+        }
+      }
+      ASSERT_GE(fixed, 2) << "sample " << i << " (" << p.transpose() << ") is not on an edge of the cube";
+      EXPECT_LT((all.normals[i] - expected.normalized()).norm(), 1e-12) << i;
+      const auto& tri = cube.triangles[report.triangle_of_sample[i]];
+      const Vector3 &a = cube.vertices[tri[0]], &b = cube.vertices[tri[1]], &c = cube.vertices[tri[2]];
+      EXPECT_LT(std::abs((b - a).cross(c - a).normalized().dot(p - a)), 1e-15) << "off its triangle: " << i;
+      if (fixed == 3) ++corners;
+      else along_edge[edge].push_back(p[free_axis]);
+    }
+    EXPECT_EQ(corners, 8u);
+    ASSERT_EQ(along_edge.size(), 12u);
+    for (auto& [edge, coordinates] : along_edge) {
+      coordinates.push_back(0);
+      coordinates.push_back(1);
+      std::sort(coordinates.begin(), coordinates.end());
+      for (std::size_t k = 1; k < coordinates.size(); ++k) EXPECT_LE(coordinates[k] - coordinates[k - 1], 0.3);
+    }
+    options.sharp_edge_angle = 100;  // above the cube's 90 degrees: none
+    EXPECT_EQ(pmorph::sample_triangle_soup(cube, options).size(), surface.size());
+    for (const double bad : {-1.0, 180.0, std::nan("")}) {
+      options.sharp_edge_angle = bad;
+      EXPECT_THROW(pmorph::sample_triangle_soup(cube, options), pmorph::Parameter_error) << bad;
+    }
+  }
+}
+
 // ------------------------------------------------------------------------------------------- bad input
 
 struct Bad_file {

@@ -29,6 +29,13 @@ struct Mesh_sampling_options {
   /// uniform and slower). Not used by the stratified method.
   double oversampling = 5;
   std::uint64_t seed = 0;
+  /// Also sample the sharp edges: every edge shared by exactly two triangles whose normals differ by more than
+  /// this angle (degrees, in [0, 180)) gets samples at most `spacing` apart along it, plus one at each of its
+  /// end vertices, appended after the surface samples. Their normal is the mean of the two faces' (at a vertex:
+  /// of its sharp edges' means). 0 (default): none. A ball dilation from samples off a convex edge errs at first
+  /// order in their distance to it (benchmark/README.md, Table 2). Edges are found through shared vertex
+  /// indices: a soup with duplicated vertices has none.
+  double sharp_edge_angle = 0;
   /// Memory budget: Parameter_error, before any work, when the spacing would give more samples than this;
   /// the message gives the estimate in samples, candidates and bytes (about 540 bytes per sample with the
   /// default oversampling).
@@ -43,8 +50,9 @@ struct Mesh_sampling_report {
   double surface_area = 0;  ///< total area of the triangles
   std::size_t candidates = 0;  ///< candidates of the elimination (stratified: the samples)
   std::size_t degenerate_triangles = 0;  ///< zero-area triangles, never sampled
-  /// For each sample, the index of the triangle it lies on.
+  /// For each sample, the index of the triangle it lies on (a sharp-edge sample: one of its edge's triangles).
   std::vector<std::size_t> triangle_of_sample;
+  std::size_t sharp_edge_samples = 0;  ///< samples on sharp edges and their vertices (the last ones)
 };
 
 /// \ingroup PkgPmorphSampling

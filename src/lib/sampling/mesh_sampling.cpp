@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <random>
+#include <tuple>
 
 namespace pmorph {
 
@@ -195,6 +196,68 @@ void stratified_samples(const Triangle_soup& soup, const std::vector<Vector3>& n
   if (!completed) throw Operation_cancelled("mesh sampling cancelled");
 }
 
+/// Appends samples on the sharp edges (Mesh_sampling_options::sharp_edge_angle): each edge shared by exactly
+/// two non-degenerate triangles whose normals make more than `angle` degrees, cut into pieces of at most h,
+/// and its end vertices once each. Edges in the order of their sorted vertex indices: deterministic.
+void append_sharp_edge_samples(const Triangle_soup& soup, const std::vector<Vector3>& normals,
+                               const std::vector<double>& cumulative, double h, double angle,
+                               Oriented_point_cloud& cloud, Mesh_sampling_report& r) {
+  struct Side {
+    std::size_t a, b, triangle;  // the edge's vertices with a < b
+    bool operator<(const Side& o) const { return std::tie(a, b, triangle) < std::tie(o.a, o.b, o.triangle); }
+  };
+  std::vector<Side> sides;
+  sides.reserve(3 * soup.triangles.size());
+  for (std::size_t t = 0; t < soup.triangles.size(); ++t) {
+    if (cumulative[t] == (t == 0 ? 0.0 : cumulative[t - 1])) continue;  // zero-area: no normal
+    const auto& tri = soup.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t u = tri[std::size_t(k)], v = tri[std::size_t((k + 1) % 3)];
+      if (u != v) sides.push_back({std::min(u, v), std::max(u, v), t});
+    }
+  }
+  std::sort(sides.begin(), sides.end());
+  const double cos_angle = std::cos(angle * 3.14159265358979323846 / 180);
+  constexpr std::size_t no_triangle = std::size_t(-1);
+  // Gathered apart, then appended at once: one reallocation of the surface samples' arrays.
+  Oriented_point_cloud added;
+  std::vector<std::size_t> added_triangles;
+  std::vector<Vector3> vertex_normal(soup.vertices.size(), Vector3::Zero());
+  std::vector<std::size_t> vertex_triangle(soup.vertices.size(), no_triangle);
+  std::vector<std::size_t> sharp_vertices;
+  for (std::size_t i = 0; i < sides.size();) {
+    std::size_t j = i + 1;
+    while (j < sides.size() && sides[j].a == sides[i].a && sides[j].b == sides[i].b) ++j;
+    const Side& e = sides[i];
+    const Vector3 &n0 = normals[e.triangle], &n1 = normals[sides[i + 1 < j ? i + 1 : i].triangle];
+    const Vector3 sum = n0 + n1;
+    if (j == i + 2 && n0.dot(n1) < cos_angle && sum.norm() > 1e-6) {  // a fold back (180 deg) has no normal
+      const Vector3 n = sum.normalized();
+      const Vector3 &p = soup.vertices[e.a], &q = soup.vertices[e.b];
+      const std::size_t pieces = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil((q - p).norm() / h)));
+      for (std::size_t k = 1; k < pieces; ++k) {
+        added.push_back(p + (double(k) / double(pieces)) * (q - p), n);
+        added_triangles.push_back(e.triangle);
+      }
+      for (const std::size_t v : {e.a, e.b}) {
+        if (vertex_triangle[v] == no_triangle) sharp_vertices.push_back(v), vertex_triangle[v] = e.triangle;
+        vertex_normal[v] += n;
+      }
+    }
+    i = j;
+  }
+  std::sort(sharp_vertices.begin(), sharp_vertices.end());
+  for (const std::size_t v : sharp_vertices) {
+    const double l = vertex_normal[v].norm();
+    added.push_back(soup.vertices[v], l > 0 ? Vector3(vertex_normal[v] / l) : normals[vertex_triangle[v]]);
+    added_triangles.push_back(vertex_triangle[v]);
+  }
+  cloud.points.insert(cloud.points.end(), added.points.begin(), added.points.end());
+  cloud.normals.insert(cloud.normals.end(), added.normals.begin(), added.normals.end());
+  r.triangle_of_sample.insert(r.triangle_of_sample.end(), added_triangles.begin(), added_triangles.end());
+  r.sharp_edge_samples = added.size();
+}
+
 }  // namespace
 
 Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_sampling_options& options,
@@ -206,6 +269,8 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
     throw Parameter_error("oversampling: must be at least 1, got " + std::to_string(options.oversampling));
   if (!(options.spacing >= 0) || !std::isfinite(options.spacing))
     throw Parameter_error("spacing: must be positive (or 0 for the default), got " + std::to_string(options.spacing));
+  if (!(options.sharp_edge_angle >= 0 && options.sharp_edge_angle < 180))
+    throw Parameter_error("sharp_edge_angle: must be in [0, 180) degrees, got " + std::to_string(options.sharp_edge_angle));
   if (options.spacing == 0 && !(options.spacing_fraction > 0 && std::isfinite(options.spacing_fraction)))
     throw Parameter_error("spacing_fraction: must be positive, got " + std::to_string(options.spacing_fraction));
 
@@ -275,6 +340,8 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
     r.candidates = n;
     Oriented_point_cloud cloud;
     stratified_samples(soup, normals, cumulative, lo, hi, n, options.seed, options.callback, poll, cloud, r);
+    if (options.sharp_edge_angle > 0)
+      append_sharp_edge_samples(soup, normals, cumulative, h, options.sharp_edge_angle, cloud, r);
     poll(1.0);
     return cloud;
   }
@@ -347,6 +414,8 @@ Oriented_point_cloud sample_triangle_soup(const Triangle_soup& soup, const Mesh_
     cloud.push_back(candidates[i], normals[triangle_of[i]]);
     r.triangle_of_sample.push_back(triangle_of[i]);
   }
+  if (options.sharp_edge_angle > 0)
+    append_sharp_edge_samples(soup, normals, cumulative, h, options.sharp_edge_angle, cloud, r);
   poll(1.0);
   return cloud;
 }

@@ -9,9 +9,10 @@
 //                         breakdown (Morphology_report) and a hash of the output (bit-identity across versions and
 //                         threads); `input` and `spacing` (fractions of the diagonal, default 0.002 0.003) choose
 //                         another case, e.g. `profile 1 0.0096 0.002` for Table 2's finest d-cover;
-//   table2 [threads [ratio]]  ball dilation at d-covers 0.002 ... 0.02 (spacing = voxel = d x diagonal), pmorph from
-//                         the paper's 13k-point input and from the mesh sampled at ratio x d (default 2/3) by the
-//                         Poisson-disk and by the stratified sampler, `threads` threads (default 2) (Table 2, row (c));
+//   table2 [threads [ratio [angle]]]  ball dilation at d-covers 0.002 ... 0.02 (spacing = voxel = d x diagonal),
+//                         pmorph from the paper's 13k-point input and from the mesh sampled at ratio x d (default 2/3)
+//                         by the Poisson-disk sampler, the stratified one, and the stratified one with the sharp edges
+//                         above `angle` degrees (default 30) sampled too, `threads` threads (default 2) (Table 2 (c));
 //   vdb-sweep [k ...]     OpenVDB's closing and opening alone at voxel = 0.3 % / k (default k = 1 1.5 2), 2 threads,
 //                         with their errors: the voxel at which OpenVDB reaches pmorph's accuracy, and its time;
 // optional last argument --write DIR: the outputs as PLY (pmorph) and OFF (OpenVDB) for `pmorph render`.
@@ -310,12 +311,15 @@ void openvdb_voxel_sweep(const Fandisk& fandisk, const Vdb_mesh& mesh, const Off
   print_load();
 }
 
-// Row (c) of Table 2. pmorph three times: from the paper's 13k-point input (its error is then the input's, RMS
+// Row (c) of Table 2. pmorph four times: from the paper's 13k-point input (its error is then the input's, RMS
 // ~1e-3), and from the mesh like OpenVDB, sampled at `ratio` (default 2/3) of the d-cover (the ratio of
 // `dilate`: input 0.2 %, spacing 0.3 %) so that the accuracies are comparable, once by the default Poisson-disk
-// sampler (sample elimination) and once by the stratified one; the sampling time is given beside the
+// sampler (sample elimination), once by the stratified one and once by the stratified one with samples on the
+// sharp edges (OpenVDB has them exactly; without them the convex edges carry 99 % of pmorph's squared error at
+// 0.002, benchmark/README.md, Table 2); the sampling time is given beside the
 // dilation's and counted in those rows' ratios (OpenVDB's time includes its mesh-to-volume step).
-void table2(const Fandisk& fandisk, const Vdb_mesh& mesh, double ratio, int threads, const std::string& write_dir) {
+void table2(const Fandisk& fandisk, const Vdb_mesh& mesh, double ratio, double sharp_edge_angle, int threads,
+            const std::string& write_dir) {
   const double diagonal = fandisk.diagonal(), s = 0.03 * diagonal;
   const pmorph::Oriented_point_cloud samples = fandisk.sample(0.0096);  // ~13k points, the paper's input size
   const Point_set input = to_point_set(samples);
@@ -338,26 +342,35 @@ void table2(const Fandisk& fandisk, const Vdb_mesh& mesh, double ratio, int thre
                 pout.size(), tp.wall, tp.cpu, format_stats(ep).c_str(), tv.wall / tp.wall);
     char tag[32];
     std::snprintf(tag, sizeof tag, "%.3f", d);
-    for (const auto method : {pmorph::Mesh_sampling_method::sample_elimination, pmorph::Mesh_sampling_method::stratified}) {
+    const std::pair<pmorph::Mesh_sampling_method, double> samplers[] = {
+        {pmorph::Mesh_sampling_method::sample_elimination, 0},
+        {pmorph::Mesh_sampling_method::stratified, 0},
+        {pmorph::Mesh_sampling_method::stratified, sharp_edge_angle}};
+    for (const auto& [method, angle] : samplers) {
       const bool stratified = method == pmorph::Mesh_sampling_method::stratified;
       Oriented_points mout;
       pmorph::Oriented_point_cloud fine;
       Point_set fine_input;
+      pmorph::Mesh_sampling_report sampling;
       const Timing ts = timed([&] {
         pmorph::Mesh_sampling_options options;
         options.spacing_fraction = d * ratio;
         options.method = method;
-        fine = pmorph::sample_triangle_mesh(fandisk.mesh, options);
+        options.sharp_edge_angle = angle;
+        fine = pmorph::sample_triangle_mesh(fandisk.mesh, options, &sampling);
         fine_input = to_point_set(fine);
       });
       const Timing tm = timed([&] { mout = pmorph_morphology(fine_input, Operation::dilation, s, h); });
       const Error_stats em = dilation_error(fandisk, positions(mout), s);
-      std::printf("| %.3f | pmorph (mesh, %s at %.4f) | %zu points | %zu | %.2f + %.2f sampling | %.2f + %.2f | %s | "
+      char sharp[64] = "";
+      if (angle > 0) std::snprintf(sharp, sizeof sharp, " + sharp edges > %g deg", angle);
+      std::printf("| %.3f | pmorph (mesh, %s at %.4f%s) | %zu points | %zu | %.2f + %.2f sampling | %.2f + %.2f | %s | "
                   "%.2f / %.2f |\n",
-                  d, stratified ? "stratified" : "Poisson disk", d * ratio, fine.size(), mout.size(), tm.wall, ts.wall,
-                  tm.cpu, ts.cpu, format_stats(em).c_str(), tv.wall / tm.wall, tv.wall / (tm.wall + ts.wall));
+                  d, stratified ? "stratified" : "Poisson disk", d * ratio, sharp, fine.size(), mout.size(), tm.wall,
+                  ts.wall, tm.cpu, ts.cpu, format_stats(em).c_str(), tv.wall / tm.wall, tv.wall / (tm.wall + ts.wall));
       if (!write_dir.empty())
-        pmorph::write_point_cloud(write_dir + "/table2_pmorph_mesh_" + (stratified ? "stratified_" : "") + tag + ".ply",
+        pmorph::write_point_cloud(write_dir + "/table2_pmorph_mesh_" + (stratified ? "stratified_" : "") +
+                                      (angle > 0 ? "sharp_" : "") + tag + ".ply",
                                   to_cloud(mout));
     }
     std::printf("| %.3f | OpenVDB (mesh) | %zu triangles | %zu vertices | %.2f | %.2f | %s | |\n", d,
@@ -391,7 +404,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "table2: the sampling ratio must be positive, got '%s'\n", args[2].c_str());
       return 2;
     }
-    table2(fandisk, mesh, ratio, args.size() > 1 ? std::max(1, std::atoi(args[1].c_str())) : 2, write_dir);
+    const double sharp_edge_angle = args.size() > 3 ? std::atof(args[3].c_str()) : 30;
+    if (!(sharp_edge_angle > 0 && sharp_edge_angle < 180)) {
+      std::fprintf(stderr, "table2: the sharp-edge angle must be in (0, 180) degrees, got '%s'\n", args[3].c_str());
+      return 2;
+    }
+    table2(fandisk, mesh, ratio, sharp_edge_angle, args.size() > 1 ? std::max(1, std::atoi(args[1].c_str())) : 2,
+           write_dir);
     return 0;
   }
   // The accuracy benchmark's input: pmorph's Poisson-disk sampler at 0.2 % of the diagonal.

@@ -15,7 +15,9 @@
 //                         above `angle` degrees (default 30) sampled too, `threads` threads (default 2) (Table 2 (c));
 //   vdb-sweep [k ...]     OpenVDB's closing and opening alone at voxel = 0.3 % / k (default k = 1 1.5 2), 2 threads,
 //                         with their errors: the voxel at which OpenVDB reaches pmorph's accuracy, and its time;
-// optional last argument --write DIR: the outputs as PLY (pmorph) and OFF (OpenVDB) for `pmorph render`.
+// optional last arguments --sharp-edges ANGLE (dilate, close-open, profile: pmorph's input also samples the
+// edges sharper than ANGLE degrees, Mesh_sampling_options::sharp_edge_angle; the references keep the plain
+// samples), then --write DIR: the outputs as PLY (pmorph) and OFF (OpenVDB) for `pmorph render`.
 // Accuracy: dilation |signed distance to the mesh - s|; closing / opening |distance to the exact boundary of the
 // dilation / erosion - s| (Offset_boundary_reference); over pmorph's points and OpenVDB's mesh vertices alike,
 // relative to the diagonal.
@@ -389,6 +391,17 @@ void table2(const Fandisk& fandisk, const Vdb_mesh& mesh, double ratio, double s
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::string write_dir = take_write_option(args);
+  // --sharp-edges ANGLE (dilate, close-open, profile): pmorph's input also samples fandisk's sharp edges.
+  std::string args_angle;
+  if (args.size() >= 2 && args[args.size() - 2] == "--sharp-edges") {
+    args_angle = args.back();
+    args.resize(args.size() - 2);
+  }
+  const double sharp_edge_angle = args_angle.empty() ? 0 : std::atof(args_angle.c_str());
+  if (!args_angle.empty() && !(sharp_edge_angle > 0 && sharp_edge_angle < 180)) {
+    std::fprintf(stderr, "--sharp-edges: the angle must be in (0, 180) degrees, got '%s'\n", args_angle.c_str());
+    return 2;
+  }
   const std::string what = args.empty() ? "dilate" : args[0];
   const int repeats = args.size() > 1 ? std::max(1, std::atoi(args[1].c_str())) : 2;
   openvdb::initialize();
@@ -417,12 +430,15 @@ int main(int argc, char** argv) {
   const bool other_case = what == "profile" && args.size() > 3;
   const double input_fraction = other_case ? std::atof(args[2].c_str()) : 0.002;
   if (other_case) h = std::atof(args[3].c_str()) * diagonal;
+  // The references are built on `samples`; pmorph's input has the sharp edges too when asked.
   const pmorph::Oriented_point_cloud samples = fandisk.sample(input_fraction);
-  const Point_set input = to_point_set(samples);
-  std::printf("fandisk: %zu faces, diagonal %.6g; pmorph input: %zu samples (mesh sampler, spacing %.3g %%), output "
+  const pmorph::Oriented_point_cloud pmorph_samples =
+      sharp_edge_angle > 0 ? fandisk.sample(input_fraction, sharp_edge_angle) : samples;
+  const Point_set input = to_point_set(pmorph_samples);
+  std::printf("fandisk: %zu faces, diagonal %.6g; pmorph input: %zu samples (mesh sampler, spacing %.3g %%%s), output "
               "spacing %.3g %%\n",
-              std::size_t(fandisk.mesh.number_of_faces()), diagonal, samples.size(), 100 * input_fraction,
-              100 * h / diagonal);
+              std::size_t(fandisk.mesh.number_of_faces()), diagonal, pmorph_samples.size(), 100 * input_fraction,
+              sharp_edge_angle > 0 ? (", sharp edges > " + args_angle + " deg").c_str() : "", 100 * h / diagonal);
   if (what == "dilate") {
     const std::vector<Vector3> exact = fandisk.reference.offset_surface_points(samples, s, 2);
     compare(fandisk, input, mesh, Operation::dilation, s, h, repeats,
@@ -458,7 +474,7 @@ int main(int argc, char** argv) {
     }
     print_load();
   } else {
-    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2|profile|vdb-sweep] [repeats | voxel divisors (vdb-sweep)] [input spacing (profile) | dense (close-open)] [--write DIR]\n");
+    std::fprintf(stderr, "usage: bench_openvdb [dilate|close-open|table2|profile|vdb-sweep] [repeats | voxel divisors (vdb-sweep)] [input spacing (profile) | dense (close-open)] [--sharp-edges ANGLE] [--write DIR]\n");
     return 2;
   }
   return 0;

@@ -99,9 +99,11 @@ struct Fandisk {
   pmorph::Triangle_mesh mesh = pmorph::read_triangle_mesh(cgal_data("meshes/fandisk.off"));
   pmorph_test::Mesh_offset_reference reference{mesh};
   double diagonal() const { return reference.diagonal(); }
-  pmorph::Oriented_point_cloud sample(double spacing_fraction) const {
+  /// The default (Poisson-disk) sampling; with sharp_edge_angle > 0 the sharp edges sampled too.
+  pmorph::Oriented_point_cloud sample(double spacing_fraction, double sharp_edge_angle = 0) const {
     pmorph::Mesh_sampling_options options;
     options.spacing_fraction = spacing_fraction;
+    options.sharp_edge_angle = sharp_edge_angle;
     return pmorph::sample_triangle_mesh(mesh, options);
   }
 };

@@ -197,6 +197,34 @@ TEST_F(Cli, MeshInputsCanBeSampledStratified) {
   EXPECT_EQ(run("info '" + mesh + "' --sample-method grid").status, 2);
 }
 
+// The unit cube's 12 edges are sharp: at spacing 0.3 each gets 3 samples inside and each corner one, 44 in all
+// (test_io checks where they lie), by `sample --sharp-edges` and by a mesh input's `--sample-sharp-edges`.
+TEST_F(Cli, SharpEdgesOfMeshesCanBeSampled) {
+  const std::string off = file("cube.off");
+  std::ofstream(off) << "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n"
+                        "3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n"
+                        "3 2 6 3\n3 3 6 7\n3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n";
+  Cli_run r = run("--json sample '" + off + "' -o '" + file("plain.ply") + "' --spacing 0.3 --sampling stratified");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::size_t plain = nlohmann::json::parse(r.out)["output"]["points"];
+  r = run("--json sample '" + off + "' -o '" + file("sharp.ply") + "' --spacing 0.3 --sampling stratified --sharp-edges 30");
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["parameters"]["sharp_edges"], 30.0);
+  EXPECT_EQ(j["sharp_edge_samples"], 44u);
+  EXPECT_EQ(j["output"]["points"], plain + 44);
+  r = run("info '" + off + "' --json --sample-spacing 0.3 --sample-method stratified --sample-sharp-edges 30");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["input"]["mesh"]["sharp_edge_samples"], 44u);
+  EXPECT_EQ(j["input"]["points"], plain + 44);
+  r = run("info '" + off + "' --json --sample-spacing 0.3 --sample-method stratified");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["input"]["mesh"]["sharp_edge_samples"], 0u);
+  EXPECT_EQ(run("sample '" + off + "' -o '" + file("x.ply") + "' --sharp-edges -1").status, 2);
+  EXPECT_EQ(run("info '" + off + "' --sample-sharp-edges 200").status, 2);
+}
+
 TEST_F(Cli, MeshInputsAreSampledWhenReadAsClouds) {
   PMORPH_REQUIRE_CGAL_DATA(mesh, "meshes/fandisk.off");
   Cli_run r = run("info '" + mesh + "' --json --sample-spacing 1%");

@@ -13,6 +13,11 @@ void add_input_options(CLI::App& sub, Input_options& options) {
                  "equal-area stratum: as many samples, much faster and parallel, larger gaps; doc/io.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"poisson", "stratified"}));
+  sub.add_option("--sample-sharp-edges", options.sample_sharp_edges,
+                 "Mesh inputs: also sample the edges whose faces' normals differ by more than this angle (degrees), "
+                 "at the spacing, and their end vertices (0: not; doc/io.md, \"Sharp edges\")")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 180.0));
   sub.add_flag("--require-normals", options.require_normals,
                "Fail when the input has no normals instead of estimating them");
 }
@@ -38,6 +43,7 @@ Oriented_point_cloud load_points(Context& ctx, const std::string& path, const In
   }
   read.sample_method = options.sample_method == "stratified" ? Mesh_sampling_method::stratified
                                                               : Mesh_sampling_method::sample_elimination;
+  read.sample_sharp_edge_angle = options.sample_sharp_edges;
   read.require_normals = options.require_normals;
   read.estimate_normals = options.estimate_normals;
   read.max_points = options.max_points;
@@ -71,7 +77,9 @@ Oriented_point_cloud load_points(Context& ctx, const std::string& path, const In
                  {"triangles", report.mesh_triangles},
                  {"surface_area", report.surface_area},
                  {"sample_spacing", report.sample_spacing},
-                 {"sample_method", options.sample_method}};
+                 {"sample_method", options.sample_method},
+                 {"sample_sharp_edges", options.sample_sharp_edges},
+                 {"sharp_edge_samples", report.sharp_edge_samples}};
   j["seconds"] = seconds;
   return cloud;
 }

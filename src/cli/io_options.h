@@ -1,5 +1,5 @@
 // Reading and writing point clouds from CLI commands: one set of input options (--sample-spacing,
-// --sample-method, --require-normals) and one of output options (--ascii), the same warnings and the same JSON report
+// --sample-method, --sample-sharp-edges, --require-normals) and one of output options (--ascii), the same warnings and the same JSON report
 // for every command.
 #ifndef PMORPH_CLI_IO_OPTIONS_H
 #define PMORPH_CLI_IO_OPTIONS_H
@@ -17,6 +17,7 @@ namespace pmorph::cli {
 struct Input_options {
   std::string sample_spacing;  ///< "--sample-spacing": absolute or "x%" of the mesh's diagonal; empty: 0.5%
   std::string sample_method = "poisson";  ///< "--sample-method": poisson or stratified
+  double sample_sharp_edges = 0;  ///< "--sample-sharp-edges": also sample the edges sharper than this (degrees)
   bool require_normals = false;
   /// Not a flag: a command that does not need normals (info) sets it to false to skip the estimation.
   bool estimate_normals = true;

@@ -22,6 +22,9 @@ struct Read_options {
   double sample_spacing_fraction = 0.005;
   /// How meshes are sampled (Mesh_sampling_options::method): Poisson disk by default, or stratified.
   Mesh_sampling_method sample_method = Mesh_sampling_method::sample_elimination;
+  /// Meshes: also sample the edges sharper than this angle (degrees; Mesh_sampling_options::sharp_edge_angle).
+  /// 0: not.
+  double sample_sharp_edge_angle = 0;
   /// Missing normals are an Input_error instead of being estimated.
   bool require_normals = false;
   /// When normals are missing (and not required): estimate them with a jet fit on this many neighbours
@@ -52,6 +55,7 @@ struct Read_report {
   std::size_t mesh_vertices = 0, mesh_triangles = 0;
   double sample_spacing = 0;  ///< absolute spacing used for a mesh
   double surface_area = 0;    ///< of a sampled mesh
+  std::size_t sharp_edge_samples = 0;  ///< of them, on the mesh's sharp edges (sample_sharp_edge_angle)
 };
 
 /// \ingroup PkgPmorphIO

@@ -1,5 +1,5 @@
-// `pmorph sample MESH -o OUT [--spacing H] [--sampling poisson|stratified]`: a Poisson-disk (or stratified)
-// sampling of a mesh's surface with face normals.
+// `pmorph sample MESH -o OUT [--spacing H] [--sampling poisson|stratified] [--sharp-edges DEG]`: a Poisson-disk
+// (or stratified) sampling of a mesh's surface with face normals, optionally with its sharp edges.
 #include "cli.h"
 #include "io_options.h"
 
@@ -15,6 +15,7 @@ struct Sample_options {
   std::string input, output, spacing = "0.5%";
   std::string sampling = "poisson";
   double oversampling = 5;
+  double sharp_edges = 0;
   std::size_t max_points = Mesh_sampling_options().max_points;
   Output_options out;
 };
@@ -37,6 +38,11 @@ const bool registered = register_command(
                       "Candidates per sample before the elimination (more: more uniform, slower)")
            ->capture_default_str()
            ->check(CLI::Range(1.0, 100.0));
+       sub.add_option("--sharp-edges", options->sharp_edges,
+                      "Also sample the edges whose faces' normals differ by more than this angle (degrees), at the "
+                      "spacing, and their end vertices (0: not; doc/io.md, \"Sharp edges\")")
+           ->capture_default_str()
+           ->check(CLI::Range(0.0, 180.0));
        sub.add_option("--max-points", options->max_points,
                       "Memory budget: refuse, before any work, a spacing that would give more samples than this")
            ->capture_default_str()
@@ -55,6 +61,7 @@ const bool registered = register_command(
          sampling.method = options->sampling == "stratified" ? Mesh_sampling_method::stratified
                                                              : Mesh_sampling_method::sample_elimination;
          sampling.oversampling = options->oversampling;
+         sampling.sharp_edge_angle = options->sharp_edges;
          sampling.max_points = options->max_points;
          sampling.seed = ctx.seed;
          sampling.callback = ctx.progress("sampling");
@@ -70,9 +77,11 @@ const bool registered = register_command(
                                      {"spacing_given", spacing.str()},
                                      {"sampling", options->sampling},
                                      {"oversampling", options->oversampling},
+                                     {"sharp_edges", options->sharp_edges},
                                      {"max_points", options->max_points},
                                      {"seed", ctx.seed}};
          ctx.report["candidates"] = report.candidates;
+         ctx.report["sharp_edge_samples"] = report.sharp_edge_samples;
          ctx.report["sampling_seconds"] = seconds;
          save_points(ctx, options->output, cloud, options->out.ascii);
          return 0;

@@ -40,6 +40,7 @@ Oriented_point_cloud read_point_cloud(const std::string& path, const Read_option
     sampling.spacing = options.sample_spacing;
     sampling.spacing_fraction = options.sample_spacing_fraction;
     sampling.method = options.sample_method;
+    sampling.sharp_edge_angle = options.sample_sharp_edge_angle;
     sampling.seed = options.seed;
     sampling.max_points = options.max_points;
     sampling.callback = part(0.2, 1.0);
@@ -56,6 +57,7 @@ Oriented_point_cloud read_point_cloud(const std::string& path, const Read_option
     r.mesh_triangles = soup.triangles.size();
     r.sample_spacing = sampled.spacing;
     r.surface_area = sampled.surface_area;
+    r.sharp_edge_samples = sampled.sharp_edge_samples;
   } else {
     fail(path, "unknown point-cloud extension '" + ext + "' (expected .ply, .xyz, .pwn, .off, .obj or .stl)");
   }

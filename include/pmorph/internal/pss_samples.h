@@ -70,6 +70,9 @@ class Pss_samples {
   /// Support of the sample in `slot`.
   double radius(std::size_t slot) const { return inv_radius2_.empty() ? support_ : radii_[slot]; }
   bool has_per_point_radii() const { return !inv_radius2_.empty(); }
+  /// The per-point supports and their inverse squares in slot order (empty with a global support).
+  const std::vector<double>& radii() const { return radii_; }
+  const std::vector<double>& inv_radii2() const { return inv_radius2_; }
   bool is_defined_at(const Vector3& x) const;
   /// Slot of the sample nearest to x among those whose kernel reaches x (size() when none). With per-point
   /// radii, "nearest" is the highest kernel value.
@@ -93,6 +96,14 @@ class Pss_samples {
 };
 
 using Array4 = Eigen::Array<double, 4, 1>;
+
+/// On a lambda passed to Pss_neighborhood::for_each_batch: GCC otherwise kept the APSS moments' lambda out of
+/// line, each batch stored to memory and read back by a call (13 % of a Table 2 dilation's CPU time).
+#if defined(__GNUC__) || defined(__clang__)
+#define PMORPH_BATCH_INLINE __attribute__((always_inline))
+#else
+#define PMORPH_BATCH_INLINE
+#endif
 
 /// Four candidates of a Pss_neighborhood seen from an evaluation point x.
 struct Neighbor_batch {

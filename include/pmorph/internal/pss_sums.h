@@ -30,7 +30,7 @@ Pss_moments weighted_moments(const Pss_neighborhood& nb, const Vector3& x) {
   const bool per_point = nb.per_point_radii();
   Array4 aw = Array4::Zero(), aqx = aw, aqy = aw, aqz = aw, anx = aw, any = aw, anz = aw, aqq = aw, aqn = aw,
          awh = aw;
-  nb.for_each_batch(x, [&](const Neighbor_batch& b) {
+  nb.for_each_batch(x, [&](const Neighbor_batch& b) PMORPH_BATCH_INLINE {
     const Array4& w = b.phi;
     aw += w;
     aqx += w * b.qx;

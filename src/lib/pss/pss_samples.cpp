@@ -97,17 +97,26 @@ std::size_t Pss_samples::nearest_in_reach(const Vector3& x) const {
   std::size_t best = cloud_.size();
   if (inv_radius2_.empty()) {
     // Global support: the highest kernel value is the smallest distance below the support (ties: the first
-    // slot, the runs come in increasing slot order). The test rarely succeeds once a close sample is seen.
-    double best_d2 = support_ * support_;
-    grid_.for_each_run_in_ball(x, support_, [&](std::size_t b, std::size_t e) {
+    // slot). Consecutive queries of a thread are usually close (the projections of a polish, batches in
+    // space-filling order): this thread's last answer, when in reach, bounds the ball from the start (about a
+    // spacing instead of the support's three; 8 % of a Table 2 dilation's CPU time before). The answer does
+    // not depend on it: the lowest (distance, slot) in reach.
+    thread_local std::size_t last = 0;  // a slot of any surface: checked against this one's size
+    double best_d2 = support_ * support_, radius = support_;
+    if (last < cloud_.size()) {
+      const double d2 = (grid_.slot_point(last) - x).squaredNorm();
+      if (d2 < best_d2) best_d2 = d2, best = last, radius = std::sqrt(d2);
+    }
+    grid_.for_each_run_in_ball(x, radius, [&](std::size_t b, std::size_t e) {
       for (std::size_t s = b; s < e; ++s) {
         const double d2 = (grid_.slot_point(s) - x).squaredNorm();
-        if (d2 < best_d2) {
+        if (d2 < best_d2 || (d2 == best_d2 && s < best && best < cloud_.size())) {
           best_d2 = d2;
           best = s;
         }
       }
     });
+    if (best < cloud_.size()) last = best;
     return best;
   }
   double best_phi = 0;
@@ -129,6 +138,36 @@ Pss_samples::Plane_value Pss_samples::nearest_plane(const Vector3& x) const {
 
 namespace pmorph::internal {
 
+namespace {
+
+// Copies the run [b, e) of the grid into the columns from entry k and returns the new count: the entries
+// advance only for the points within r2 of the centre, without a branch per point (half of the points of the
+// runs are outside, an unpredictable test). The columns and the samples' arrays as plain pointers, the
+// per-point radii chosen at compile time: the loop then keeps them in registers.
+template <bool PerPoint>
+std::size_t gather_run(const Vector3* points, const Vector3* normals, const double* inv_radius2, const double* radii,
+                       std::size_t b, std::size_t e, const Vector3& centre, double r2, double* ox, double* oy,
+                       double* oz, double* nx, double* ny, double* nz, double* inv_r2, double* radius, std::size_t k) {
+  for (std::size_t s = b; s < e; ++s) {
+    const Vector3 o = points[s] - centre;
+    const Vector3& n = normals[s];
+    ox[k] = o.x();
+    oy[k] = o.y();
+    oz[k] = o.z();
+    nx[k] = n.x();
+    ny[k] = n.y();
+    nz[k] = n.z();
+    if constexpr (PerPoint) {
+      inv_r2[k] = inv_radius2[s];
+      radius[k] = radii[s];
+    }
+    k += o.squaredNorm() <= r2 ? 1 : 0;
+  }
+  return k;
+}
+
+}  // namespace
+
 void Pss_neighborhood::gather(const Pss_samples& samples, const Vector3& centre, double reach) {
   centre_ = centre;
   reach_ = reach;
@@ -139,30 +178,19 @@ void Pss_neighborhood::gather(const Pss_samples& samples, const Vector3& centre,
   gathered_ = true;
   const Neighbor_search& grid = samples.grid();
   const double r2 = reach * reach;
+  const Vector3* points = &grid.slot_point(0);
+  const Vector3* normals = &samples.normal(0);
+  const double* inv_radius2 = samples.inv_radii2().data();
+  const double* radii = samples.radii().data();
   std::size_t k = 0;
-  // Every point of a run is written, and the count advances only for those in the ball: no branch per point
-  // (half of the points of the runs are outside, an unpredictable test).
   grid.for_each_run_in_ball(centre, reach, [&](std::size_t b, std::size_t e) {
     const std::size_t need = k + (e - b) + 4;
     if (ox_.size() < need)
       for (auto* v : {&ox_, &oy_, &oz_, &nx_, &ny_, &nz_, &inv_r2_, &radius_}) v->resize(2 * need);
-    double *ox = ox_.data(), *oy = oy_.data(), *oz = oz_.data();
-    double *nx = nx_.data(), *ny = ny_.data(), *nz = nz_.data();
-    for (std::size_t s = b; s < e; ++s) {
-      const Vector3 o = grid.slot_point(s) - centre;
-      const Vector3& n = samples.normal(s);
-      ox[k] = o.x();
-      oy[k] = o.y();
-      oz[k] = o.z();
-      nx[k] = n.x();
-      ny[k] = n.y();
-      nz[k] = n.z();
-      if (per_point_) {
-        inv_r2_[k] = samples.inv_radius2(s);
-        radius_[k] = samples.radius(s);
-      }
-      k += o.squaredNorm() <= r2 ? 1 : 0;
-    }
+    k = per_point_ ? gather_run<true>(points, normals, inv_radius2, radii, b, e, centre, r2, ox_.data(), oy_.data(),
+                                      oz_.data(), nx_.data(), ny_.data(), nz_.data(), inv_r2_.data(), radius_.data(), k)
+                   : gather_run<false>(points, normals, inv_radius2, radii, b, e, centre, r2, ox_.data(), oy_.data(),
+                                       oz_.data(), nx_.data(), ny_.data(), nz_.data(), inv_r2_.data(), radius_.data(), k);
   });
   count_ = k;
   padded_ = (k + 3) / 4 * 4;

@@ -78,6 +78,9 @@ class Neighbor_search {
   // Polls report(fraction) between [begin, end) of the construction's progress.
   void layout(const std::vector<Vector3>& points, double cell_size, const std::function<bool(double)>& callback,
               double begin, double end);
+  // The k_nearest() answer when the ball of `radius` around q holds at least k points; false otherwise.
+  bool k_nearest_in_ball(const Vector3& q, std::size_t k, double radius, std::vector<std::size_t>& indices,
+                         std::vector<double>& squared_distances) const;
   std::int64_t clamped_cell(double local, int axis) const {
     const double c = std::floor(local * inv_h_);
     if (!(c > 0)) return 0;
@@ -93,6 +96,7 @@ class Neighbor_search {
   Vector3 extent_ = Vector3::Zero();
   double h_ = 1, inv_h_ = 1;
   double slack_ = 0;                       // absolute rounding allowance of cell coordinates
+  double density_radius_ = 0;              // median distance to the 12th neighbour (0: cell size given)
   std::int64_t dims_[3] = {1, 1, 1};
 };
 

@@ -8,9 +8,11 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace pmorph::internal {
@@ -37,6 +39,8 @@ class Pss_samples {
   Pss_samples(Oriented_point_cloud cloud, const Pss_parameters& parameters);
 
   const Oriented_point_cloud& cloud() const { return cloud_; }
+  /// Unique to this sample set (copies share it: same samples, same answers), for caches keyed by surface.
+  std::uint64_t id() const { return id_; }
   const Pss_parameters& parameters() const { return parameters_; }
   /// Global support, or the mean of the per-point radii.
   double support() const { return support_; }
@@ -93,6 +97,7 @@ class Pss_samples {
   std::vector<double> radii_;         // per-point supports in slot order (empty with a global support)
   std::vector<double> inv_radius2_;
   double support_ = 0, inv_support2_ = 0, max_radius_ = 0;
+  std::uint64_t id_ = 0;
 };
 
 using Array4 = Eigen::Array<double, 4, 1>;
@@ -217,7 +222,7 @@ struct Pss_step {
 /// The fits read a Pss_neighborhood gathered around the starting point with a margin, re-gathered only when
 /// the iterate leaves it (see Pss_neighborhood).
 template <typename StepFunction>
-Surface_projection iterate_projection(const Pss_samples& samples, const Vector3& x0, StepFunction&& step) {
+Surface_projection iterate_projection_once(const Pss_samples& samples, const Vector3& x0, StepFunction& step) {
   const Pss_parameters& parameters = samples.parameters();
   Surface_projection result;
   result.point = x0;
@@ -248,6 +253,41 @@ Surface_projection iterate_projection(const Pss_samples& samples, const Vector3&
     }
   }
   result.status = Projection_status::not_converged;
+  return result;
+}
+
+/// The last projections of this thread, by surface and query point. A projection is a function of both, and
+/// the polish of a morphological projection asks for the same point again: 16 % of a Table 2 dilation's PSS
+/// projections (123k of 784k at d-cover 0.002) repeat one of the thread's last 16. A repeat is answered from
+/// here, bit for bit (the point compared bitwise).
+class Recent_projections {
+ public:
+  const Surface_projection* find(std::uint64_t surface, const Vector3& x) const {
+    for (const Entry& e : entries_)
+      if (e.surface == surface && std::memcmp(e.x.data(), x.data(), sizeof(double) * 3) == 0) return &e.result;
+    return nullptr;
+  }
+  void add(std::uint64_t surface, const Vector3& x, const Surface_projection& result) {
+    entries_[next_++ % entries_.size()] = {surface, x, result};
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t surface = 0;  // 0: empty (surface ids start at 1)
+    Vector3 x = Vector3::Zero();
+    Surface_projection result;
+  };
+  std::array<Entry, 16> entries_{};
+  std::size_t next_ = 0;
+};
+
+/// iterate_projection_once(), answered from this thread's Recent_projections when the point repeats.
+template <typename StepFunction>
+Surface_projection iterate_projection(const Pss_samples& samples, const Vector3& x0, StepFunction&& step) {
+  thread_local Recent_projections recent;
+  if (const Surface_projection* known = recent.find(samples.id(), x0)) return *known;
+  const Surface_projection result = iterate_projection_once(samples, x0, step);
+  recent.add(samples.id(), x0, result);
   return result;
 }
 

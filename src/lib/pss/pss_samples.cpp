@@ -5,6 +5,7 @@
 #include <pmorph/mean_spacing.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -14,6 +15,8 @@ namespace pmorph::internal {
 
 Pss_samples::Pss_samples(Oriented_point_cloud cloud, const Pss_parameters& parameters)
     : cloud_(std::move(cloud)), parameters_(parameters) {
+  static std::atomic<std::uint64_t> last_id{0};
+  id_ = ++last_id;
   // The callback serves the construction only: a built surface does not call it (nor keep what it captures).
   const std::function<bool(double)> callback = std::move(parameters_.callback);
   parameters_.callback = nullptr;

@@ -130,8 +130,10 @@ class Morphological_projector {
   bool inside(const Vector3& x, const Morphological_mode& mode) const;
   Vector3 step(const Vector3& x, const Fit& fit) const;
   double coarse_minimum(const Vector3& x, Vector3* argmin) const;
-  double unrepresented_minimum(const Vector3& x, const Fit& fit, double threshold, std::size_t& arg) const;
-  bool behind_nearest_sample(const Vector3& x) const;
+  double unrepresented_minimum(const Vector3& x, const Fit& fit, double threshold, std::size_t& arg,
+                               std::size_t* nearest = nullptr) const;
+  // `nearest`: x's nearest sample when known, else -1 (then searched).
+  bool behind_nearest_sample(const Vector3& x, std::size_t nearest = std::size_t(-1)) const;
   bool behind_rim_sample(const Vector3& x, std::size_t i) const;  // x behind sample i's tangent plane: at a rim?
   void to_original_indices(Morphological_projection& r) const;
   // face_tolerance: support_face()'s tolerance, kept per mode across rounds (see refine_center).

@@ -241,10 +241,14 @@ int Morphological_projector<E>::global_seeds(const Vector3& x, Vector3* seeds, i
 }
 
 // The sample of lowest B_p(x) below `threshold` among those farther than sigma from every mode's centre
-// (the bound on |x - p| above limits the search); +infinity when there is none.
+// (the bound on |x - p| above limits the search); +infinity when there is none. For the exact fit, `nearest`
+// receives the sample nearest to x when one lies in the searched ball (then none outside it is nearer;
+// ties: the lowest index, as Closest_sample_search), else -1: the final inside test then needs no search of
+// its own (it was a third of the tree's nearest-sample time in fandisk's opening, benchmark/README.md).
 template <typename E>
 double Morphological_projector<E>::unrepresented_minimum(const Vector3& x, const Fit& f, double threshold,
-                                                         std::size_t& arg) const {
+                                                         std::size_t& arg, std::size_t* nearest) const {
+  if (nearest) *nearest = std::size_t(-1);
   double best = std::numeric_limits<double>::infinity();
   const double sigma2 = sigma_ * sigma_;
   auto visit = [&](std::size_t i) {
@@ -262,6 +266,15 @@ double Morphological_projector<E>::unrepresented_minimum(const Vector3& x, const
     thread_local std::vector<std::size_t> found;
     closest_.in_ball(x, radius, found);
     for (std::size_t i : found) visit(i);  // increasing index: the same winner as the grid's scan
+    if (nearest) {
+      // The squared distance summed as the tree sums it (x, y, z in order; no FMA), the same winner.
+      double nearest2 = std::numeric_limits<double>::infinity();
+      for (std::size_t i : found) {
+        const double dx = x[0] - points_[i][0], dy = x[1] - points_[i][1], dz = x[2] - points_[i][2];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < nearest2) nearest2 = d2, *nearest = i;
+      }
+    }
   }
   return best;
 }
@@ -272,8 +285,8 @@ double Morphological_projector<E>::unrepresented_minimum(const Vector3& x, const
 // in its tangent plane (the sign is then a coin toss: an erosion kept points outside the end of a thin fin,
 // at the element's distance from its edge); the mean normal of both faces decides it.
 template <typename E>
-bool Morphological_projector<E>::behind_nearest_sample(const Vector3& x) const {
-  const std::size_t i = nearest_sample(x);
+bool Morphological_projector<E>::behind_nearest_sample(const Vector3& x, std::size_t nearest) const {
+  const std::size_t i = nearest != std::size_t(-1) ? nearest : nearest_sample(x);
   Vector3 normal = Vector3::Zero();
   fine_.for_each_in_ball(points_[i], sigma_, [&](std::size_t j, double) { normal += normals_[j]; });
   return (x - points_[i]).dot(normal) < 0;
@@ -780,6 +793,7 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
   std::array<double, Morphological_projection::max_modes> face_tolerances;
   face_tolerances.fill(internal::support_face_tolerance);
   bool clean = false;
+  std::size_t nearest_to_x = std::size_t(-1);  // x's nearest sample when the last round found it, else -1
   for (int round = 0; round < 6 && !clean; ++round) {
     if (snap)
       for (int j = 0; j < f.n; ++j) refine_center(x, f.modes[j], round > 0, face_tolerances[std::size_t(j)]);
@@ -823,7 +837,7 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
     Morphological_mode extra;
     double extra_face_tolerance = internal::support_face_tolerance;
     bool add = false;
-    if (unrepresented_minimum(x, f, sample_margin, arg) < sample_margin &&
+    if (unrepresented_minimum(x, f, sample_margin, arg, &nearest_to_x) < sample_margin &&
         !(skip_rejected_regions && snap && rejected.known &&
           (points_[arg] - points_[rejected.sample]).squaredNorm() < sigma_ * sigma_ &&
           rejected.value - lipschitz * (x - rejected.x).norm() >= -inside_tolerance)) {
@@ -862,7 +876,7 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
   // The result must lie on the requested crust: outside the shape for a dilation, inside for an erosion.
   if (!clean)
     r.status = Morphological_projection_status::not_converged;
-  else if (behind_nearest_sample(x))
+  else if (behind_nearest_sample(x, nearest_to_x))
     r.status = Morphological_projection_status::wrong_side;
   else
     r.status = Morphological_projection_status::converged;

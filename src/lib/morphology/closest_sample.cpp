@@ -343,6 +343,8 @@ void Closest_sample_search::in_ball(const Vector3& q, double radius, std::vector
   out.clear();
   if (!impl_) return;
   const double r2 = radius * radius;
+  const __m128d radius2 = _mm_set1_pd(r2);
+  const __m128d qx = _mm_set1_pd(q[0]), qy = _mm_set1_pd(q[1]), qz = _mm_set1_pd(q[2]);
   const Vector3 shifted = q - impl_->origin;
   const __m128d o[3] = {_mm_set1_pd(shifted[0]), _mm_set1_pd(shifted[1]), _mm_set1_pd(shifted[2])};
   std::uint32_t stack[128];
@@ -351,8 +353,20 @@ void Closest_sample_search::in_ball(const Vector3& q, double radius, std::vector
   while (top > 0) {
     const std::uint32_t ref = stack[--top];
     if (ref & leaf_bit) {
+      // Two distances at a time from the coordinate arrays, summed as distance2() sums them (the same set).
       const auto [first, last] = impl_->leaves[ref & ~leaf_bit];
-      for (std::uint32_t k = first; k < last; ++k)
+      const double *xs = impl_->x.data(), *ys = impl_->y.data(), *zs = impl_->z.data();
+      std::uint32_t k = first;
+      for (; k + 2 <= last; k += 2) {
+        const __m128d dx = _mm_sub_pd(qx, _mm_loadu_pd(xs + k));
+        const __m128d dy = _mm_sub_pd(qy, _mm_loadu_pd(ys + k));
+        const __m128d dz = _mm_sub_pd(qz, _mm_loadu_pd(zs + k));
+        const __m128d d = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+        const int inside = _mm_movemask_pd(_mm_cmplt_pd(d, radius2));
+        if (inside & 1) out.push_back(impl_->original[k]);
+        if (inside & 2) out.push_back(impl_->original[k + 1]);
+      }
+      for (; k < last; ++k)
         if (distance2(q.data(), impl_->points[k]) < r2) out.push_back(impl_->original[k]);
       continue;
     }

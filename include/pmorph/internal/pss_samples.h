@@ -263,18 +263,27 @@ Surface_projection iterate_projection_once(const Pss_samples& samples, const Vec
 class Recent_projections {
  public:
   const Surface_projection* find(std::uint64_t surface, const Vector3& x) const {
+    const Key key = bits_of(x);
     for (const Entry& e : entries_)
-      if (e.surface == surface && std::memcmp(e.x.data(), x.data(), sizeof(double) * 3) == 0) return &e.result;
+      if (e.surface == surface && e.key == key) return &e.result;
     return nullptr;
   }
   void add(std::uint64_t surface, const Vector3& x, const Surface_projection& result) {
-    entries_[next_++ % entries_.size()] = {surface, x, result};
+    entries_[next_++ % entries_.size()] = {surface, bits_of(x), result};
   }
 
  private:
+  // The coordinates' bit patterns: -0 and +0 are different queries, and a NaN never matches itself anyway.
+  using Key = std::array<std::uint64_t, 3>;
+  static_assert(sizeof(Key) == sizeof(Vector3), "a key holds the three coordinates");
+  static Key bits_of(const Vector3& x) {
+    Key key;
+    std::memcpy(key.data(), x.data(), sizeof(key));
+    return key;
+  }
   struct Entry {
     std::uint64_t surface = 0;  // 0: empty (surface ids start at 1)
-    Vector3 x = Vector3::Zero();
+    Key key{};
     Surface_projection result;
   };
   std::array<Entry, 16> entries_{};
@@ -286,7 +295,7 @@ template <typename StepFunction>
 Surface_projection iterate_projection(const Pss_samples& samples, const Vector3& x0, StepFunction&& step) {
   thread_local Recent_projections recent;
   if (const Surface_projection* known = recent.find(samples.id(), x0)) return *known;
-  const Surface_projection result = iterate_projection_once(samples, x0, step);
+  Surface_projection result = iterate_projection_once(samples, x0, step);
   recent.add(samples.id(), x0, result);
   return result;
 }

@@ -218,7 +218,7 @@ void append_sharp_edge_samples(const Triangle_soup& soup, const std::vector<Vect
   }
   std::sort(sides.begin(), sides.end());
   const double cos_angle = std::cos(angle * 3.14159265358979323846 / 180);
-  constexpr std::size_t no_triangle = std::size_t(-1);
+  constexpr auto no_triangle = std::size_t(-1);
   // Gathered apart, then appended at once: one reallocation of the surface samples' arrays.
   Oriented_point_cloud added;
   std::vector<std::size_t> added_triangles;

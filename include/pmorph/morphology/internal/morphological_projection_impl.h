@@ -793,7 +793,7 @@ Morphological_projection Morphological_projector<E>::project_converged(const Vec
   std::array<double, Morphological_projection::max_modes> face_tolerances;
   face_tolerances.fill(internal::support_face_tolerance);
   bool clean = false;
-  std::size_t nearest_to_x = std::size_t(-1);  // x's nearest sample when the last round found it, else -1
+  auto nearest_to_x = std::size_t(-1);  // x's nearest sample when the last round found it, else -1
   for (int round = 0; round < 6 && !clean; ++round) {
     if (snap)
       for (int j = 0; j < f.n; ++j) refine_center(x, f.modes[j], round > 0, face_tolerances[std::size_t(j)]);

@@ -27,6 +27,12 @@ inline std::string slurp(const std::filesystem::path& path) {
   return s.str();
 }
 
+/// The unit cube [0, 1]^3 as an OFF file's text: 8 shared vertices, 12 outward triangles.
+inline constexpr const char* unit_cube_off =
+    "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+    "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
+    "3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n3 3 0 4\n3 3 4 7\n";
+
 /// A fresh temporary directory per test (removed afterwards) and `pmorph <args>` run in a shell, its
 /// standard output and error captured in that directory.
 class Cli_test : public ::testing::Test {

@@ -201,9 +201,7 @@ TEST_F(Cli, MeshInputsCanBeSampledStratified) {
 // (test_io checks where they lie), by `sample --sharp-edges` and by a mesh input's `--sample-sharp-edges`.
 TEST_F(Cli, SharpEdgesOfMeshesCanBeSampled) {
   const std::string off = file("cube.off");
-  std::ofstream(off) << "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n"
-                        "3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n"
-                        "3 2 6 3\n3 3 6 7\n3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n";
+  std::ofstream(off) << pmorph_test::unit_cube_off;
   Cli_run r = run("--json sample '" + off + "' -o '" + file("plain.ply") + "' --spacing 0.3 --sampling stratified");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::size_t plain = nlohmann::json::parse(r.out)["output"]["points"];

@@ -62,10 +62,7 @@ class Robustness_cli : public pmorph_test::Cli_test {
 // Every operator, same seed, 1 and 2 threads: the same bytes in the output file.
 TEST_F(Robustness_cli, EveryOperatorIsIdenticalWithOneAndTwoThreads) {
   const std::string in = sphere("s.ply", 500);
-  const std::string box = write("box.off",
-                                "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
-                                "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
-                                "3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n3 3 0 4\n3 3 4 7\n");
+  const std::string box = write("box.off", pmorph_test::unit_cube_off);
   const std::pair<std::string, std::string> commands[] = {
       {"project", "project " + in + " -o %.ply --surface apss"},
       {"dilate", "dilate " + in + " -o %.ply --se sphere --size 0.2 --spacing 0.1"},
@@ -129,10 +126,7 @@ TEST_F(Robustness_cli, MemoryBudgetRefusesAHundredGigabyteRequest) {
 // (hexagonal packing of the area A = 6), refused before any work with the estimate, status 1, no file;
 // --max-points lowers or raises the budget.
 TEST_F(Robustness_cli, SampleRefusesASpacingAboveTheMemoryBudget) {
-  const std::string box = write("box.off",
-                                "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
-                                "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
-                                "3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n3 3 0 4\n3 3 4 7\n");
+  const std::string box = write("box.off", pmorph_test::unit_cube_off);
   const Cli_run r = run("sample " + box + " -o " + out("o.ply") + " --spacing 1e-5");
   EXPECT_EQ(r.status, 1) << r.err;
   for (const char* part : {"max_points", "about 6.93e+10 samples", "GB", "--max-points"})

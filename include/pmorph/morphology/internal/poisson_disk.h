@@ -49,7 +49,7 @@ class Poisson_disk_grid {
     if (2 * (used_ + 1) > table_.size()) grow();
     const auto i = std::uint32_t(points_.size());
     const std::uint64_t k = key(cell(p.x()), cell(p.y()), cell(p.z()));
-    Slot& slot = find(table_, k);
+    Slot& slot = find(table_, shift_, k);
     if (slot.key == empty) slot.key = k, ++used_;
     next_.push_back(slot.head);
     slot.head = i;
@@ -64,26 +64,29 @@ class Poisson_disk_grid {
   };
   static constexpr std::uint64_t empty = ~std::uint64_t(0);  // no cell key has its top bit set
   static constexpr std::uint32_t none = ~std::uint32_t(0);
-  static constexpr std::size_t initial_capacity = 1024;  // a power of two
+  static constexpr int initial_bits = 10;
+  static constexpr std::size_t initial_capacity = std::size_t(1) << initial_bits;
 
   std::int64_t cell(double v) const { return std::int64_t(std::floor(v * inv_)); }
   static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
     const auto u = [](std::int64_t v) { return std::uint64_t(v + (std::int64_t(1) << 20)) & 0x1FFFFF; };
     return u(x) | (u(y) << 21) | (u(z) << 42);
   }
-  // Fibonacci hashing: the cell keys of a surface are clustered, the multiplication spreads them.
-  static std::size_t bucket(std::uint64_t k, std::size_t mask) {
-    return std::size_t((k * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+  // Fibonacci hashing: the cell keys of a surface are clustered, the multiplication spreads them. The bucket
+  // is the product's top bits, the ones that depend on every bit of the key: its bits 20 and up (taken
+  // before) ignore z below 2^22 slots, and a dilation's lookups probed 25 slots on average.
+  static std::size_t bucket(std::uint64_t k, int shift) {
+    return std::size_t((k * 0x9E3779B97F4A7C15ull) >> shift);
   }
-  static Slot& find(std::vector<Slot>& table, std::uint64_t k) {
+  static Slot& find(std::vector<Slot>& table, int shift, std::uint64_t k) {
     const std::size_t mask = table.size() - 1;
-    std::size_t b = bucket(k, mask);
+    std::size_t b = bucket(k, shift);
     while (table[b].key != k && table[b].key != empty) b = (b + 1) & mask;
     return table[b];
   }
   std::uint32_t head(std::uint64_t k) const {
     const std::size_t mask = table_.size() - 1;
-    for (std::size_t b = bucket(k, mask);; b = (b + 1) & mask) {
+    for (std::size_t b = bucket(k, shift_);; b = (b + 1) & mask) {
       const Slot& s = table_[b];
       if (s.key == k) return s.head;
       if (s.key == empty) return none;
@@ -91,13 +94,15 @@ class Poisson_disk_grid {
   }
   void grow() {
     std::vector<Slot> bigger(2 * table_.size(), Slot{empty, none});
+    --shift_;
     for (const Slot& s : table_)
-      if (s.key != empty) find(bigger, s.key) = s;
+      if (s.key != empty) find(bigger, shift_, s.key) = s;
     table_.swap(bigger);
   }
 
   double r2_, inv_;
   std::vector<Slot> table_;
+  int shift_ = 64 - initial_bits;  // 64 - log2 of the table's size: the bucket is the product's top bits
   std::size_t used_ = 0;
   std::vector<std::uint32_t> next_;  // next point of the same cell
   std::vector<Vector3> points_;

@@ -128,14 +128,29 @@ struct Neighbor_batch {
 /// The set is exact, not approximate: covers(x) says when every sample whose kernel reaches x is in it,
 /// and candidates beyond the kernel get weight exactly 0, so a fit on it equals a fit on a fresh query up to
 /// the order of the sums.
+///
+/// Candidate k of the ball is summed in lane k mod 4. Most fits are evaluated near the centre (85 % of a
+/// Table 2 dilation's within an eighth of the kernel reach), and from there the candidates farther than
+/// their support plus that distance have weight exactly 0: gather() leaves them out, each lane keeping its
+/// own candidates in order (a third fewer batches). A lane's sum without its terms that are exactly +0 or
+/// -0 is the same, bit for bit (a lane starts at +0 and never holds -0). A fit farther from the centre
+/// needs the whole ball first: reads() says when, widen() gathers it around the same centre.
 class Pss_neighborhood {
  public:
+  /// The samples within `reach` of `centre`, those a fit within near_batch_distance of the centre reads.
   void gather(const Pss_samples& samples, const Vector3& centre, double reach);
+  /// All the samples of the ball gathered last (a fit anywhere in it).
+  void widen(const Pss_samples& samples);
   /// True when B(x, samples.reach()) lies inside the gathered ball.
   bool covers(const Vector3& x) const {
     return gathered_ && (x - centre_).norm() + kernel_reach_ <= reach_ * (1 - 1e-12);
   }
-  /// Calls f(const Neighbor_batch&) for each group of four candidates, seen from x.
+  /// True when the set holds every candidate the kernel reaches from x (covers(x) and near enough to the
+  /// centre, or the whole ball gathered): the fits at x may read it.
+  bool reads(const Vector3& x) const {
+    return covers(x) && (whole_ || (x - centre_).squaredNorm() <= near_distance_ * near_distance_);
+  }
+  /// Calls f(const Neighbor_batch&) for each group of four candidates, seen from x (reads(x) must hold).
   template <typename F>
   void for_each_batch(const Vector3& x, F&& f) const {
     if (per_point_)
@@ -181,16 +196,24 @@ class Pss_neighborhood {
     }
   }
 
+  void collect(const Pss_samples& samples, bool whole);
+
   Vector3 centre_ = Vector3::Zero();
-  double reach_ = 0, kernel_reach_ = 0, support_ = 0, inv_h2_ = 0;
-  bool per_point_ = false, gathered_ = false;
-  std::size_t count_ = 0, padded_ = 0;
+  double reach_ = 0, kernel_reach_ = 0, support_ = 0, inv_h2_ = 0, near_distance_ = 0;
+  bool per_point_ = false, gathered_ = false, whole_ = false;
+  std::size_t count_ = 0, padded_ = 0;  // count_: the candidates of the whole ball
   // Columns, sized to a capacity (count_ and padded_ say how much is used).
   std::vector<double> ox_, oy_, oz_, nx_, ny_, nz_, inv_r2_, radius_;
 };
 
 /// A per-thread neighbourhood buffer (no allocation once warm).
 Pss_neighborhood& thread_neighborhood();
+
+/// Fits within this distance of a neighbourhood's centre (a fraction of the kernel reach) read only the
+/// candidates the kernel may reach from there. Measured on Table 2's dilation at d-cover 0.002: 0.0625, 0.125
+/// and 0.25 leave 69 %, 67 % and 78 % of the batches, and 19 %, 8.5 % and 5 % of the projections widen
+/// (counted).
+constexpr double near_batch_distance = 0.125;
 
 /// A projection gathers its neighbourhood with this margin (a fraction of the kernel reach) and re-gathers
 /// only when the iterate leaves it. Measured on bench_pss's input (see benchmark/README.md).
@@ -238,6 +261,7 @@ Surface_projection iterate_projection_once(const Pss_samples& samples, const Vec
   const int budget = parameters.max_iterations > 0 ? parameters.max_iterations : 1;
   for (int it = 1; it <= budget; ++it) {
     if (!nb.covers(x)) nb.gather(samples, x, (1 + neighborhood_margin) * samples.reach());
+    else if (!nb.reads(x)) nb.widen(samples);
     const Pss_step s = step(nb, x);
     result.iterations = it;
     if (!s.defined) {  // the iterate left the data, or a degenerate fit

@@ -143,29 +143,49 @@ namespace pmorph::internal {
 
 namespace {
 
-// Copies the run [b, e) of the grid into the columns from entry k and returns the new count: the entries
-// advance only for the points within r2 of the centre, without a branch per point (half of the points of the
-// runs are outside, an unpredictable test). The columns and the samples' arrays as plain pointers, the
-// per-point radii chosen at compile time: the loop then keeps them in registers.
-template <bool PerPoint>
+// Widens the near bound far above the rounding of the distances (see Pss_neighborhood::collect).
+constexpr double near_bound_factor = 1 + 1e-9;
+// The most candidates a near gather counts (four 16-bit lane counters).
+constexpr std::size_t max_lane_entries = std::size_t(4) * 0xFFFF;
+
+// Copies the run [b, e) of the grid into the columns and returns the new count k of candidates within r2 of
+// the centre, without a branch per point (half of the points of the runs are outside, an unpredictable test).
+// Candidate k goes to lane k mod 4: Whole, to entry k; otherwise, only when it lies within its support plus
+// the near distance (near2 from the support, squared; the per-point radii's computed here; within r2 then),
+// to the next free entry of its lane. `lanes` counts the entries taken, lane j in its bits 16 j to 16 j + 15 (in a register:
+// counters in memory made each point wait for the last one's store). The columns and the samples' arrays as
+// plain pointers, the per-point radii chosen at compile time: the loop then keeps them in registers.
+template <bool PerPoint, bool Whole>
 std::size_t gather_run(const Vector3* points, const Vector3* normals, const double* inv_radius2, const double* radii,
-                       std::size_t b, std::size_t e, const Vector3& centre, double r2, double* ox, double* oy,
-                       double* oz, double* nx, double* ny, double* nz, double* inv_r2, double* radius, std::size_t k) {
+                       std::size_t b, std::size_t e, const Vector3& centre, double r2, double near, double near2,
+                       double* ox, double* oy, double* oz, double* nx, double* ny, double* nz, double* inv_r2,
+                       double* radius, std::size_t k, std::uint64_t& lanes) {
+  std::uint64_t taken = lanes;
   for (std::size_t s = b; s < e; ++s) {
     const Vector3 o = points[s] - centre;
     const Vector3& n = normals[s];
-    ox[k] = o.x();
-    oy[k] = o.y();
-    oz[k] = o.z();
-    nx[k] = n.x();
-    ny[k] = n.y();
-    nz[k] = n.z();
+    const double o2 = o.squaredNorm();
+    std::size_t at = k;
+    const auto shift = unsigned(16 * (k & 3));
+    if constexpr (!Whole) at = 4 * std::size_t((taken >> shift) & 0xFFFF) + (k & 3);
+    ox[at] = o.x();
+    oy[at] = o.y();
+    oz[at] = o.z();
+    nx[at] = n.x();
+    ny[at] = n.y();
+    nz[at] = n.z();
     if constexpr (PerPoint) {
-      inv_r2[k] = inv_radius2[s];
-      radius[k] = radii[s];
+      inv_r2[at] = inv_radius2[s];
+      radius[at] = radii[s];
     }
-    k += o.squaredNorm() <= r2 ? 1 : 0;
+    if constexpr (!Whole) {
+      double bound2 = near2;
+      if constexpr (PerPoint) bound2 = ((radii[s] + near) * near_bound_factor) * ((radii[s] + near) * near_bound_factor);
+      taken += std::uint64_t(o2 < bound2 ? 1 : 0) << shift;
+    }
+    k += o2 <= r2 ? 1 : 0;
   }
+  lanes = taken;
   return k;
 }
 
@@ -178,35 +198,71 @@ void Pss_neighborhood::gather(const Pss_samples& samples, const Vector3& centre,
   support_ = samples.support();
   inv_h2_ = samples.inv_support2();
   per_point_ = samples.has_per_point_radii();
+  near_distance_ = near_batch_distance * kernel_reach_;
   gathered_ = true;
+  // Without a margin of the near distance (a single fit at the centre) the ball is gathered whole.
+  collect(samples, !(reach >= (kernel_reach_ + near_distance_) * near_bound_factor));
+}
+
+void Pss_neighborhood::widen(const Pss_samples& samples) { collect(samples, true); }
+
+// A candidate at |o| >= (h + e)(1 + 1e-9) from the centre, h its support, is beyond its kernel from any x
+// within e of the centre: |q| = |o - (x - c)| >= h (1 + 1e-9) up to a few roundings of 1e-16, so
+// 1 - |q|^2 / h^2 rounds below 0 and its weight and weight derivative are exactly 0.
+void Pss_neighborhood::collect(const Pss_samples& samples, bool whole) {
+  whole_ = whole;
   const Neighbor_search& grid = samples.grid();
-  const double r2 = reach * reach;
+  const double r2 = reach_ * reach_;
+  const double near = near_distance_;
+  const double near2 = ((support_ + near) * near_bound_factor) * ((support_ + near) * near_bound_factor);
   const Vector3* points = &grid.slot_point(0);
   const Vector3* normals = &samples.normal(0);
   const double* inv_radius2 = samples.inv_radii2().data();
   const double* radii = samples.radii().data();
   std::size_t k = 0;
-  grid.for_each_run_in_ball(centre, reach, [&](std::size_t b, std::size_t e) {
-    const std::size_t need = k + (e - b) + 4;
+  std::uint64_t lanes = 0;
+  bool too_many = false;  // for the lanes' 16-bit counters: a ball of 2^18 samples is gathered whole
+  grid.for_each_run_in_ball(centre_, reach_, [&](std::size_t b, std::size_t e) {
+    too_many = too_many || (!whole && k + (e - b) >= max_lane_entries);
+    if (too_many) return;
+    const std::size_t need = k + (e - b) + 8;
     if (ox_.size() < need)
       for (auto* v : {&ox_, &oy_, &oz_, &nx_, &ny_, &nz_, &inv_r2_, &radius_}) v->resize(2 * need);
-    k = per_point_ ? gather_run<true>(points, normals, inv_radius2, radii, b, e, centre, r2, ox_.data(), oy_.data(),
-                                      oz_.data(), nx_.data(), ny_.data(), nz_.data(), inv_r2_.data(), radius_.data(), k)
-                   : gather_run<false>(points, normals, inv_radius2, radii, b, e, centre, r2, ox_.data(), oy_.data(),
-                                       oz_.data(), nx_.data(), ny_.data(), nz_.data(), inv_r2_.data(), radius_.data(), k);
+    double *ox = ox_.data(), *oy = oy_.data(), *oz = oz_.data(), *nx = nx_.data(), *ny = ny_.data(),
+           *nz = nz_.data(), *inv_r2 = inv_r2_.data(), *radius = radius_.data();
+    if (whole)
+      k = per_point_ ? gather_run<true, true>(points, normals, inv_radius2, radii, b, e, centre_, r2, near, near2, ox,
+                                              oy, oz, nx, ny, nz, inv_r2, radius, k, lanes)
+                     : gather_run<false, true>(points, normals, inv_radius2, radii, b, e, centre_, r2, near, near2, ox,
+                                               oy, oz, nx, ny, nz, inv_r2, radius, k, lanes);
+    else
+      k = per_point_ ? gather_run<true, false>(points, normals, inv_radius2, radii, b, e, centre_, r2, near, near2, ox,
+                                               oy, oz, nx, ny, nz, inv_r2, radius, k, lanes)
+                     : gather_run<false, false>(points, normals, inv_radius2, radii, b, e, centre_, r2, near, near2,
+                                                ox, oy, oz, nx, ny, nz, inv_r2, radius, k, lanes);
   });
+  if (too_many) {
+    collect(samples, true);
+    return;
+  }
   count_ = k;
-  padded_ = (k + 3) / 4 * 4;
+  // Padding, to whole batches: beyond every kernel (the evaluation point is within `reach` of the centre),
+  // null normal.
+  std::size_t filled[4] = {k / 4 + (k % 4 > 0), k / 4 + (k % 4 > 1), k / 4 + (k % 4 > 2), k / 4};
+  if (!whole)
+    for (std::size_t lane = 0; lane < 4; ++lane) filled[lane] = std::size_t((lanes >> (16 * lane)) & 0xFFFF);
+  const std::size_t batches = *std::max_element(filled, filled + 4);
+  padded_ = 4 * batches;
   if (ox_.size() < padded_ + 4)
     for (auto* v : {&ox_, &oy_, &oz_, &nx_, &ny_, &nz_, &inv_r2_, &radius_}) v->resize(padded_ + 4);
-  // Padding: beyond every kernel (the evaluation point is within `reach` of the centre), null normal.
-  const double far = 4 * reach;
-  for (std::size_t i = k; i < padded_; ++i) {
-    ox_[i] = oy_[i] = oz_[i] = far;
-    nx_[i] = ny_[i] = nz_[i] = 0;
-    inv_r2_[i] = 1 / r2;
-    radius_[i] = 0;
-  }
+  const double far = 4 * reach_;
+  for (std::size_t lane = 0; lane < 4; ++lane)
+    for (std::size_t i = 4 * filled[lane] + lane; i < padded_; i += 4) {
+      ox_[i] = oy_[i] = oz_[i] = far;
+      nx_[i] = ny_[i] = nz_[i] = 0;
+      inv_r2_[i] = 1 / r2;
+      radius_[i] = 0;
+    }
 }
 
 Pss_neighborhood& thread_neighborhood() {

@@ -81,9 +81,12 @@ class Neighbor_search {
   // The k_nearest() answer when the ball of `radius` around q holds at least k points; false otherwise.
   bool k_nearest_in_ball(const Vector3& q, std::size_t k, double radius, std::vector<std::size_t>& indices,
                          std::vector<double>& squared_distances) const;
+  // floor(local / h) clamped to the grid (NaN: 0). Compared before the conversion, which then truncates a
+  // value of at least 1: std::floor's inline sequence (SSE2 has no roundsd) was about a quarter of the cost
+  // of the rows of a ball query in the point set surface's gathers.
   std::int64_t clamped_cell(double local, int axis) const {
-    const double c = std::floor(local * inv_h_);
-    if (!(c > 0)) return 0;
+    const double c = local * inv_h_;
+    if (!(c >= 1)) return 0;
     if (c >= double(dims_[axis] - 1)) return dims_[axis] - 1;
     return std::int64_t(c);
   }

@@ -7,6 +7,7 @@
 #include <pmorph/internal/spatial_order.h>
 #include <pmorph/internal/sub_progress.h>
 #include <pmorph/morphology/internal/poisson_disk.h>
+#include <pmorph/morphology/internal/projected_start.h>
 
 #include <CGAL/tags.h>
 
@@ -67,7 +68,7 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     return parameters.parallel ? internal::chunked_for<CGAL::Parallel_tag>(n, body, callback, 256)
                                : internal::chunked_for<CGAL::Sequential_tag>(n, body, callback, 256);
   };
-  std::vector<Morphological_projection> results;
+  std::vector<internal::Projected_start> results;
   // Projects every start point with P^inf into its own slot (deterministic whatever the threads).
   auto project_all = [&](const std::vector<Vector3>& starts, double p0, double p1) {
     Progress_callback callback;
@@ -89,13 +90,13 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     std::vector<std::size_t> order;  // its sort polls too (~100 ms at 10^6 starts), reporting p0
     if (!internal::spatial_order(starts, h, internal::sub_progress(callback, 0.0, 0.0), order)) return false;
     auto body = [&](std::size_t b, std::size_t e) {
-      for (std::size_t k = b; k < e; ++k) results[order[k]] = projector.project_converged(starts[order[k]]);
+      for (std::size_t k = b; k < e; ++k) results[order[k]] = internal::Projected_start(projector.project_converged(starts[order[k]]));
     };
     const bool ok = parameters.parallel ? internal::chunked_for<CGAL::Parallel_tag>(starts.size(), body, callback, 64)
                                         : internal::chunked_for<CGAL::Sequential_tag>(starts.size(), body, callback, 64);
     report.projection_seconds += seconds_since(t0);
     report.number_of_candidates += starts.size();
-    for (const Morphological_projection& r : results) {
+    for (const internal::Projected_start& r : results) {
       report.number_of_projections += std::size_t(r.projections);
       if (r.status == Morphological_projection_status::not_converged) ++report.not_converged;
       if (r.status == Morphological_projection_status::wrong_side) ++report.wrong_side;
@@ -116,7 +117,7 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     const auto t0 = Clock::now();
     for (std::size_t i = 0; i < results.size(); ++i) {
       if (!poll(i + 1, fraction)) return false;
-      const Morphological_projection& r = results[i];
+      const internal::Projected_start& r = results[i];
       if (r.status != Morphological_projection_status::converged || !accepted.try_insert(r.point)) continue;
       front.push_back(output.size());
       output.push_back(r.point, r.normal);
@@ -158,6 +159,7 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   const int max_rounds = 100000;
   std::vector<Vector3> ring_points;
   std::vector<unsigned char> ring_free;
+  std::vector<Vector3> starts;  // kept across the rounds, as the rings' buffers are: no regrowth each round
   while (!front.empty() && report.rounds < max_rounds) {
     ++report.rounds;
     const auto t0 = Clock::now();
@@ -186,7 +188,7 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     });
     if (!tested) return cancelled();
     internal::Poisson_disk_grid proposed(0.75 * h);
-    std::vector<Vector3> starts;
+    starts.clear();
     for (std::size_t j = 0; j < ring_points.size(); ++j) {
       if (!poll(j + 1, 0.5 + 0.5 * done)) return cancelled();
       if (ring_free[j] && proposed.try_insert(ring_points[j])) starts.push_back(ring_points[j]);

@@ -55,9 +55,9 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     throw Parameter_error("spacing: must be positive and finite (got " + std::to_string(parameters.spacing) + ")");
   report.spacing = h;
   const Oriented_point_cloud& samples = surface.samples();
-  check_morphology_budget(morphology_output_estimate(samples, projector.mean_sample_spacing(), h, side,
-                                                     element.bounding_radius()),
-                          h, parameters.max_points);
+  const Morphology_output_estimate estimate =
+      morphology_output_estimate(samples, projector.mean_sample_spacing(), h, side, element.bounding_radius());
+  check_morphology_budget(estimate, h, parameters.max_points);
 
   // The rings' tests against the points accepted so far run in parallel (the grid is read only then), each
   // in its own slot; the insertions follow in order: the same choices as one sequential pass.
@@ -106,6 +106,12 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
   };
 
   internal::Poisson_disk_grid accepted(h);
+  // Room for the expected output (1.3-1.7x the actual in the benchmarks; pages not written are not
+  // faulted in): growing by push_back copied every point several times into fresh pages.
+  const auto expected_points = std::size_t(estimate.points);
+  output.reserve(expected_points);
+  if (centers) centers->reserve(expected_points);
+  accepted.reserve(expected_points);
   std::vector<std::size_t> front;
   // The serial selections poll every 16384 points (~2 ms), reporting `fraction`; false: cancelled.
   constexpr std::size_t between_polls = std::size_t(1) << 14;

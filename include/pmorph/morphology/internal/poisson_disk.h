@@ -55,6 +55,11 @@ class Poisson_disk_grid {
     slot.head = i;
     points_.push_back(p);
   }
+  /// Room for n accepted points (the cells' table still grows with the cells).
+  void reserve(std::size_t n) {
+    next_.reserve(n);
+    points_.reserve(n);
+  }
   const std::vector<Vector3>& points() const { return points_; }
 
  private:

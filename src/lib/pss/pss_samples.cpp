@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace pmorph::internal {
@@ -151,10 +152,10 @@ constexpr std::size_t max_lane_entries = std::size_t(4) * 0xFFFF;
 // Copies the run [b, e) of the grid into the columns and returns the new count k of candidates within r2 of
 // the centre, without a branch per point (half of the points of the runs are outside, an unpredictable test).
 // Candidate k goes to lane k mod 4: Whole, to entry k; otherwise, only when it lies within its support plus
-// the near distance (near2 from the support, squared; the per-point radii's computed here; within r2 then),
-// to the next free entry of its lane. `lanes` counts the entries taken, lane j in its bits 16 j to 16 j + 15 (in a register:
-// counters in memory made each point wait for the last one's store). The columns and the samples' arrays as
-// plain pointers, the per-point radii chosen at compile time: the loop then keeps them in registers.
+// the near distance (near2: that bound squared for the global support; per-point radii get theirs here), to
+// the next free entry of its lane. `lanes` counts the entries taken, lane j in bits 16 j to 16 j + 15 (in a
+// register: counters in memory made each point wait for the last one's store). The columns and the samples'
+// arrays as plain pointers, the per-point radii chosen at compile time: the loop keeps them in registers.
 template <bool PerPoint, bool Whole>
 std::size_t gather_run(const Vector3* points, const Vector3* normals, const double* inv_radius2, const double* radii,
                        std::size_t b, std::size_t e, const Vector3& centre, double r2, double near, double near2,
@@ -230,16 +231,16 @@ void Pss_neighborhood::collect(const Pss_samples& samples, bool whole) {
       for (auto* v : {&ox_, &oy_, &oz_, &nx_, &ny_, &nz_, &inv_r2_, &radius_}) v->resize(2 * need);
     double *ox = ox_.data(), *oy = oy_.data(), *oz = oz_.data(), *nx = nx_.data(), *ny = ny_.data(),
            *nz = nz_.data(), *inv_r2 = inv_r2_.data(), *radius = radius_.data();
+    // The four instantiations of the loop, chosen once per run.
+    const auto run = [&](auto per_point, auto whole_ball) {
+      return gather_run<decltype(per_point)::value, decltype(whole_ball)::value>(
+          points, normals, inv_radius2, radii, b, e, centre_, r2, near, near2, ox, oy, oz, nx, ny, nz, inv_r2,
+          radius, k, lanes);
+    };
     if (whole)
-      k = per_point_ ? gather_run<true, true>(points, normals, inv_radius2, radii, b, e, centre_, r2, near, near2, ox,
-                                              oy, oz, nx, ny, nz, inv_r2, radius, k, lanes)
-                     : gather_run<false, true>(points, normals, inv_radius2, radii, b, e, centre_, r2, near, near2, ox,
-                                               oy, oz, nx, ny, nz, inv_r2, radius, k, lanes);
+      k = per_point_ ? run(std::true_type{}, std::true_type{}) : run(std::false_type{}, std::true_type{});
     else
-      k = per_point_ ? gather_run<true, false>(points, normals, inv_radius2, radii, b, e, centre_, r2, near, near2, ox,
-                                               oy, oz, nx, ny, nz, inv_r2, radius, k, lanes)
-                     : gather_run<false, false>(points, normals, inv_radius2, radii, b, e, centre_, r2, near, near2,
-                                                ox, oy, oz, nx, ny, nz, inv_r2, radius, k, lanes);
+      k = per_point_ ? run(std::true_type{}, std::false_type{}) : run(std::false_type{}, std::false_type{});
   });
   if (too_many) {
     collect(samples, true);

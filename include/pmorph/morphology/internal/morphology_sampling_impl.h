@@ -90,7 +90,8 @@ Morphology_report sample_morphology(const Point_set_surface& surface, const Elem
     std::vector<std::size_t> order;  // its sort polls too (~100 ms at 10^6 starts), reporting p0
     if (!internal::spatial_order(starts, h, internal::sub_progress(callback, 0.0, 0.0), order)) return false;
     auto body = [&](std::size_t b, std::size_t e) {
-      for (std::size_t k = b; k < e; ++k) results[order[k]] = internal::Projected_start(projector.project_converged(starts[order[k]]));
+      for (std::size_t k = b; k < e; ++k)
+        results[order[k]] = internal::Projected_start(projector.project_converged(starts[order[k]]));
     };
     const bool ok = parameters.parallel ? internal::chunked_for<CGAL::Parallel_tag>(starts.size(), body, callback, 64)
                                         : internal::chunked_for<CGAL::Sequential_tag>(starts.size(), body, callback, 64);
